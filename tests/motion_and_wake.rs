@@ -215,3 +215,30 @@ fn platform_option_writes_six_leg_lengths_within_the_legs_range() {
     }
     assert_eq!(n, 2000);
 }
+
+#[test]
+fn run_summary_carries_the_encounter_metrics_and_the_aim() {
+    let d = tempfile::tempdir().unwrap();
+    let o = wakesim(
+        d.path(),
+        &["run", "--scenario", "table5-g1500-r15-300ft", "--out", "r"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = fs::read_to_string(d.path().join("r/summary.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let f = |k: &str| {
+        s[k].as_f64()
+            .unwrap_or_else(|| panic!("summary.json has no number `{k}`: {text}"))
+    };
+    // Table V cell at 300 ft (91.44 m): met there, through the core, with the controls held.
+    assert!((f("encounter_h_m") - 91.44).abs() < 8.0, "{text}");
+    assert!(f("min_core_dist_m") < 1.0, "{text}");
+    assert!(f("max_bank_deg") > 5.0, "{text}");
+    assert!(f("max_roll_rate_dps") > 5.0, "{text}");
+    assert!(f("max_wake_roll_accel_dps2") > 20.0, "{text}");
+    assert!(f("roll_control_ratio") > 1.0, "{text}");
+    assert!(f("alt_loss_m") >= 0.0, "{text}");
+    let aim = &s["aim"];
+    assert!(aim["predictions"].as_u64().unwrap() >= 1, "{text}");
+    assert!(aim["predicted_miss_m"].as_f64().unwrap() < 0.05, "{text}");
+}

@@ -3,8 +3,9 @@
 //! as `wakesim sweep`, into a temporary directory, reporting wall time, throughput, simulated
 //! time and memory at the start, the middle and the end (memory must stay flat).
 //!
-//! `cargo run --release -p campaign --example sweep_bench -- [JOBS] [RUNS]`
-//! (RUNS limits the sweep to its first RUNS runs for a quicker look.)
+//! `cargo run --release -p campaign --example sweep_bench -- [JOBS] [RUNS] [CAMPAIGN.toml]`
+//! (RUNS limits the sweep to its first RUNS runs for a quicker look; CAMPAIGN.toml replaces the
+//! campaign, for example to compare `freeze_aim` settings.)
 
 use campaign::runner::RunSetup;
 use campaign::sweep::{self, SweepInputs, SweepOptions};
@@ -39,7 +40,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     sc.aircraft_data = Some(toml::from_str(include_str!(
         "../../../config/aircraft/learjet23.toml"
     ))?);
-    let c = CampaignConfig::from_toml(CAMPAIGN, "table5-sweep.toml")?;
+    let campaign_text = match std::env::args().nth(3) {
+        Some(path) => std::fs::read_to_string(&path)?,
+        None => CAMPAIGN.to_string(),
+    };
+    let c = CampaignConfig::from_toml(&campaign_text, "campaign")?;
     let p = PilotConfig::from_toml(PILOT, "default.toml")?;
     let t4 = toml::from_str(include_str!("../../../config/turbulence/table4.toml"))?;
     let setup = RunSetup::new(c, sc, p, Some(t4))?;
@@ -47,7 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::temp_dir().join(format!("wakesim-sweep-bench-{}", std::process::id()));
     let inputs = SweepInputs {
         setup: &setup,
-        campaign_text: CAMPAIGN,
+        campaign_text: &campaign_text,
         pilot_text: PILOT,
     };
     let opts = SweepOptions {

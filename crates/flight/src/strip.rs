@@ -387,13 +387,22 @@ pub(crate) struct Sections {
     cl0: Vec<f64>,
     cl_max: Vec<f64>,
     cd0: Vec<f64>,
+    /// Section lift slopes before compressibility, one per strip.
+    slope0: Vec<f64>,
+    /// Sample points in body axes, structure-of-arrays: the strips' control points, then the
+    /// fuselage stations (what the field is asked about at every RK4 stage).
+    px: Vec<f64>,
+    py: Vec<f64>,
+    pz: Vec<f64>,
 }
 
 /// Per-call buffers of the kernel (allocated once, reused).
 #[derive(Debug, Clone)]
 pub(crate) struct KernelScratch {
-    pub(crate) points_ned_m: Vec<DVec3>,
-    pub(crate) wind_ned_mps: Vec<DVec3>,
+    /// The wake at the sample points, body axes, m/s (same order as `Sections::px`).
+    wx: Vec<f64>,
+    wy: Vec<f64>,
+    wz: Vec<f64>,
     ux: Vec<f64>,
     uy: Vec<f64>,
     uz: Vec<f64>,
@@ -421,7 +430,16 @@ impl Sections {
         let twice = |f: &dyn Fn(&Element) -> f64| -> Vec<f64> {
             elements.iter().chain(elements.iter()).map(f).collect()
         };
+        let points: Vec<DVec3> = elements
+            .iter()
+            .map(|e| e.control_point_body_m)
+            .chain(layout.fuselage.iter().map(|f| f.point_body_m))
+            .collect();
         Sections {
+            slope0: elements.iter().map(|e| e.lift_slope_per_rad).collect(),
+            px: points.iter().map(|p| p.x).collect(),
+            py: points.iter().map(|p| p.y).collect(),
+            pz: points.iter().map(|p| p.z).collect(),
             ny: twice(&|e| e.normal_body.y),
             nz: twice(&|e| e.normal_body.z),
             area: twice(&|e| e.area_m2),
@@ -454,8 +472,9 @@ impl Sections {
         let m = 2 * self.elements.len();
         let points = self.elements.len() + self.n_stations;
         KernelScratch {
-            points_ned_m: vec![DVec3::ZERO; points],
-            wind_ned_mps: vec![DVec3::ZERO; points],
+            wx: vec![0.0; points],
+            wy: vec![0.0; points],
+            wz: vec![0.0; points],
             ux: vec![0.0; m],
             uy: vec![0.0; m],
             uz: vec![0.0; m],
@@ -502,18 +521,14 @@ impl Sections {
     }
 
     /// Set both flows of every strip for the strip model: c.g. air velocity `v` plus rotation,
-    /// less the wake sampled at its control point (`k.wind_ned_mps`, first `n` entries).
-    pub(crate) fn set_strip_flows(
-        &self,
-        k: &mut KernelScratch,
-        v: DVec3,
-        omega: DVec3,
-        body_from_ned: &DMat3,
-        pg: f64,
-    ) {
+    /// less the wake sampled at its control point (body axes, `k.wx..wz`, first `n` entries).
+    /// Structure-of-arrays throughout, so the loop vectorizes.
+    pub(crate) fn set_strip_flows(&self, k: &mut KernelScratch, v: DVec3, omega: DVec3, pg: f64) {
         let n = self.elements.len();
         let KernelScratch {
-            wind_ned_mps,
+            wx,
+            wy,
+            wz,
             ux,
             uy,
             uz,
@@ -525,20 +540,50 @@ impl Sections {
         let (uz0, uz1) = uz.split_at_mut(n);
         let (sl0, sl1) = slope.split_at_mut(n);
         let (ux1, uy1, uz1, sl1) = (&mut ux1[..n], &mut uy1[..n], &mut uz1[..n], &mut sl1[..n]);
-        let wind = &wind_ned_mps[..n];
-        for (e, el) in self.elements.iter().enumerate() {
-            let u0 = v + omega.cross(el.control_point_body_m);
-            let u1 = u0 - *body_from_ned * wind[e];
-            ux0[e] = u0.x;
-            uy0[e] = u0.y;
-            uz0[e] = u0.z;
-            ux1[e] = u1.x;
-            uy1[e] = u1.y;
-            uz1[e] = u1.z;
-            let a = el.lift_slope_per_rad * pg;
+        let (wx, wy, wz) = (&wx[..n], &wy[..n], &wz[..n]);
+        let (px, py, pz, a0) = (
+            &self.px[..n],
+            &self.py[..n],
+            &self.pz[..n],
+            &self.slope0[..n],
+        );
+        for e in 0..n {
+            // u0 = v + omega x p
+            let u0x = v.x + (omega.y * pz[e] - omega.z * py[e]);
+            let u0y = v.y + (omega.z * px[e] - omega.x * pz[e]);
+            let u0z = v.z + (omega.x * py[e] - omega.y * px[e]);
+            ux0[e] = u0x;
+            uy0[e] = u0y;
+            uz0[e] = u0z;
+            ux1[e] = u0x - wx[e];
+            uy1[e] = u0y - wy[e];
+            uz1[e] = u0z - wz[e];
+            let a = a0[e] * pg;
             sl0[e] = a;
             sl1[e] = a;
         }
+    }
+
+    /// The body-axes wake at sample point `i` (strips first, then fuselage stations).
+    #[inline]
+    pub(crate) fn wind_at(&self, k: &KernelScratch, i: usize) -> DVec3 {
+        DVec3::new(k.wx[i], k.wy[i], k.wz[i])
+    }
+
+    /// Ask `field` for the wake at every sample point, in body axes, into `k`.
+    pub(crate) fn sample_field(
+        &self,
+        field: &dyn WindField,
+        pos_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        k: &mut KernelScratch,
+    ) {
+        field.wind_body_mps(
+            pos_ned_m,
+            ned_from_body,
+            [&self.px, &self.py, &self.pz],
+            [&mut k.wx, &mut k.wy, &mut k.wz],
+        );
     }
 
     /// Sum of `F(with) - F(without)` over elements `r`, and its moment about the c.g.
@@ -1001,24 +1046,11 @@ impl StripModel {
         }
     }
 
-    /// Sample the field at every strip and station point; returns `body_from_ned`.
-    fn sample(
-        &self,
-        input: &InteractionInput,
-        field: &dyn WindField,
-        k: &mut KernelScratch,
-    ) -> DMat3 {
+    /// Sample the field at every strip and station point (body axes, into `k`).
+    fn sample(&self, input: &InteractionInput, field: &dyn WindField, k: &mut KernelScratch) {
         let ned_from_body = ned_from_body_matrix(input.ned_from_body);
-        let c = input.pos_ned_m;
-        let (strips, stations) = k.points_ned_m.split_at_mut(self.layout.strips.len());
-        for (out, st) in strips.iter_mut().zip(&self.layout.strips) {
-            *out = c + ned_from_body * st.control_point_body_m;
-        }
-        for (out, f) in stations.iter_mut().zip(&self.layout.fuselage) {
-            *out = c + ned_from_body * f.point_body_m;
-        }
-        field.wind_ned_mps(&k.points_ned_m, &mut k.wind_ned_mps);
-        ned_from_body.transpose()
+        self.sections
+            .sample_field(field, input.pos_ned_m, &ned_from_body, k);
     }
 
     fn compute(
@@ -1027,7 +1059,7 @@ impl StripModel {
         field: &dyn WindField,
         k: &mut KernelScratch,
     ) -> InteractionBreakdown {
-        let body_from_ned = self.sample(input, field, k);
+        self.sample(input, field, k);
         let v = input.air_vel_body_mps;
         let w = input.omega_body_radps;
         let pg = prandtl_glauert(
@@ -1035,7 +1067,7 @@ impl StripModel {
             self.layout.compressibility_mach_limit,
         );
         let sec = &self.sections;
-        sec.set_strip_flows(k, v, w, &body_from_ned, pg);
+        sec.set_strip_flows(k, v, w, pg);
         sec.kernel(k);
         let half_rho = 0.5 * input.air.density_kgpm3;
         let loads = |(f, m): (DVec3, DVec3)| Loads {
@@ -1048,14 +1080,9 @@ impl StripModel {
             .map(|r| loads(sec.increment(k, r)));
         let mut f_fus = DVec3::ZERO;
         let mut m_fus = DVec3::ZERO;
-        for (st, wind) in self
-            .layout
-            .fuselage
-            .iter()
-            .zip(&k.wind_ned_mps[sec.len()..])
-        {
+        for (i, st) in self.layout.fuselage.iter().enumerate() {
             let u0 = v + w.cross(st.point_body_m);
-            let u1 = u0 - body_from_ned * *wind;
+            let u1 = u0 - sec.wind_at(k, sec.len() + i);
             let df = fuselage_force(st, u1) - fuselage_force(st, u0);
             f_fus += df;
             m_fus += st.point_body_m.cross(df);
@@ -1073,7 +1100,7 @@ impl StripModel {
     /// wake. For plots and tests: it allocates.
     pub fn local_flow(&self, input: &InteractionInput, field: &dyn WindField) -> Vec<StripFlow> {
         let mut k = self.sections.scratch();
-        let body_from_ned = self.sample(input, field, &mut k);
+        self.sample(input, field, &mut k);
         let half_rho = 0.5 * input.air.density_kgpm3;
         let flow = |st: &Strip, u: DVec3| {
             let un = u.dot(st.normal_body);
@@ -1089,11 +1116,11 @@ impl StripModel {
         self.layout
             .strips
             .iter()
-            .zip(&k.wind_ned_mps)
-            .map(|(st, wind)| {
+            .enumerate()
+            .map(|(i, st)| {
                 let u0 =
                     input.air_vel_body_mps + input.omega_body_radps.cross(st.control_point_body_m);
-                let u1 = u0 - body_from_ned * *wind;
+                let u1 = u0 - self.sections.wind_at(&k, i);
                 let (a1, b1, q1) = flow(st, u1);
                 let (a0, b0, q0) = flow(st, u0);
                 StripFlow {

@@ -2,7 +2,7 @@
 //! this trait and knows nothing of how it is made (wake vortices, gusts, shear), which keeps the
 //! dependency one-way: the wake crate never sees the aircraft, the aircraft never sees the wake.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// A non-uniform air-velocity field in the runway NED frame.
 pub trait WindField {
@@ -14,6 +14,42 @@ pub trait WindField {
     fn reaches(&self, center_ned_m: DVec3, radius_m: f64) -> bool {
         let _ = (center_ned_m, radius_m);
         true
+    }
+
+    /// Air velocity in body axes (m/s) at points fixed in a body at `pos_ned_m` with attitude
+    /// `ned_from_body`, points and results as structure-of-arrays in body axes. The strip model
+    /// asks this way at every RK4 stage; a field that can answer in the body's axes directly
+    /// (the vortex pair) overrides it to skip the NED positions and the rotation of each result.
+    /// All slices have the same length.
+    fn wind_body_mps(
+        &self,
+        pos_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        points_body_m: [&[f64]; 3],
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        // In chunks on the stack: one `wind_ned_mps` call for a whole airframe, no allocation.
+        const CHUNK: usize = 128;
+        let [px, py, pz] = points_body_m;
+        let [ox, oy, oz] = out_body_mps;
+        let body_from_ned = ned_from_body.transpose();
+        let mut pts = [DVec3::ZERO; CHUNK];
+        let mut wind = [DVec3::ZERO; CHUNK];
+        let mut start = 0;
+        while start < px.len() {
+            let n = (px.len() - start).min(CHUNK);
+            for (j, p) in pts[..n].iter_mut().enumerate() {
+                let i = start + j;
+                *p = pos_ned_m + *ned_from_body * DVec3::new(px[i], py[i], pz[i]);
+            }
+            self.wind_ned_mps(&pts[..n], &mut wind[..n]);
+            for (j, w) in wind[..n].iter().enumerate() {
+                let b = body_from_ned * *w;
+                let i = start + j;
+                (ox[i], oy[i], oz[i]) = (b.x, b.y, b.z);
+            }
+            start += n;
+        }
     }
 }
 

@@ -47,17 +47,29 @@ fn bench(c: &mut Criterion) {
         "never reached the core"
     );
     let saved = (sim.aircraft.clone(), sim.encounter.clone());
-    let mut n = 0u32;
-    c.bench_function("sim_step_in_wake_58_strips_turbulence", |b| {
-        b.iter(|| {
-            n += 1;
-            if n.is_multiple_of(200) {
-                sim.aircraft = saved.0.clone();
-                sim.encounter = saved.1.clone();
-            }
-            black_box(sim.step(black_box(&trim)))
-        })
-    });
+    // With the washout, and without it: the "full step" (aircraft, 58 strips and the
+    // pair at every RK4 stage, turbulence) plus air data and metrics, as unmanned sweeps run it.
+    for name in [
+        "sim_step_in_wake_58_strips_turbulence",
+        "sim_step_in_wake_no_washout",
+    ] {
+        if name.ends_with("no_washout") {
+            sim.washout = None;
+        }
+        sim.aircraft = saved.0.clone();
+        sim.encounter = saved.1.clone();
+        let mut n = 0u32;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                n += 1;
+                if n.is_multiple_of(200) {
+                    sim.aircraft = saved.0.clone();
+                    sim.encounter = saved.1.clone();
+                }
+                black_box(sim.step(black_box(&trim)))
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

@@ -22,20 +22,40 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(4000);
     let which = std::env::args().nth(2).unwrap_or_else(|| "calm".into());
-    let sc = if which == "calm" {
-        resolved(include_str!("../../../config/scenarios/approach.toml"))
+    let (mut sim, saved) = if which == "calm" {
+        let sim = Sim::new(resolved(include_str!(
+            "../../../config/scenarios/approach.toml"
+        )))
+        .unwrap();
+        (sim, None)
     } else {
+        // As the bench: along the core (psi 0), inside the truncated field, restarted every
+        // 200 ticks from the state at the core.
         let mut s = resolved(include_str!(
             "../../../config/scenarios/table5-g1500-r15-300ft.toml"
         ));
-        s.initial.distance_to_threshold_m = 1500.0;
-        s
+        s.initial.distance_to_threshold_m = 2400.0;
+        s.encounter.as_mut().unwrap().psi_wv_deg = Some(0.0);
+        let mut sim = Sim::new(s).unwrap();
+        let trim = sim.trim_controls();
+        while sim.encounter.core_distance_m(sim.aircraft.state.pos_ned_m) > 3.0
+            && sim.tick() < 40 * 200
+        {
+            sim.step(&trim);
+        }
+        let saved = (sim.aircraft.clone(), sim.encounter.clone());
+        (sim, Some(saved))
     };
-    let mut sim = Sim::new(sc).unwrap();
     let trim = sim.trim_controls();
     let t0 = std::time::Instant::now();
     let mut h = 0.0;
-    for _ in 0..n {
+    for i in 0..n {
+        if let Some(saved) = &saved
+            && i % 200 == 199
+        {
+            sim.aircraft = saved.0.clone();
+            sim.encounter = saved.1.clone();
+        }
         h += sim.step(&trim).out.h_m;
     }
     let el = t0.elapsed().as_secs_f64();

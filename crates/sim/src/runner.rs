@@ -69,8 +69,33 @@ pub struct Sim {
     pub metrics: EncounterMetrics,
     /// The air data system: what the instruments and the pilot model read.
     pub air_data: flight::airdata::AirData,
+    /// What the predicted-path aim did on the freeze tick (None before it, or without one).
+    pub aim: Option<AimReport>,
     flaps_for_strips: f64,
 }
+
+/// The freeze-tick aim correction (`wake::FreezeAim::PredictedPath`), for `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct AimReport {
+    /// Predictions flown (each from the freeze tick to just past the closest approach).
+    pub predictions: u32,
+    /// Closest approach of the predicted path to the target line before any correction, m.
+    pub uncorrected_miss_m: f64,
+    /// The same for the placement that was kept, m; None when the last correction was not
+    /// checked by a further prediction (`freeze_aim_max_predictions` reached).
+    pub predicted_miss_m: Option<f64>,
+    /// Length of the shift applied to the frozen pair, across its axis, m.
+    pub shift_m: f64,
+    /// Ticks simulated by the predictions together (their cost is that many steps).
+    pub predicted_ticks: u64,
+}
+
+/// Prediction: how far past the time to go the path is flown, s.
+const AIM_PREDICTION_MARGIN_S: f64 = 0.5;
+/// Prediction: the longest look-ahead, whatever the freeze rule says, s.
+const AIM_PREDICTION_MAX_S: f64 = 30.0;
+/// Prediction: ticks of growing distance, past the time to go, that end it.
+const AIM_RECEDING_TICKS: u32 = 10;
 
 fn setup(scenario: &Scenario, what: impl std::fmt::Display) -> SimError {
     SimError::Setup {
@@ -196,6 +221,7 @@ impl Sim {
             dryden,
             washout,
             metrics: EncounterMetrics::default(),
+            aim: None,
         })
     }
 
@@ -236,25 +262,27 @@ impl Sim {
         // placed from the state at its start. An encounter error (non-finite state) leaves the
         // field where it was; the aircraft's own divergence check ends such a run.
         let _ = self.encounter.update(tick, t_s, st.pos_ned_m, vel_ned);
-        // Strip sections with flaps move with the flaps: refresh when they changed.
-        if (self.aircraft.systems.flaps_deg - self.flaps_for_strips).abs() > 1e-9 {
-            self.flaps_for_strips = self.aircraft.systems.flaps_deg;
-            self.interaction.set_flaps_deg(self.flaps_for_strips);
+        if self.encounter.freeze_tick() == Some(tick)
+            && self.aim.is_none()
+            && self
+                .scenario
+                .encounter
+                .as_ref()
+                .is_some_and(|c| c.freeze_aim == wake::FreezeAim::PredictedPath)
+        {
+            self.aim = Some(self.aim_at_predicted_path(controls));
         }
-        let turb = self.sine_turbulence.as_ref().map(|s| s.inputs_rad(t_s));
-        let (turb_ail, turb_elev) = turb
-            .map(|t| (t.aileron_rad, t.elevator_rad))
-            .unwrap_or((0.0, 0.0));
-        let gust_ned = match &mut self.dryden {
-            Some(d) => {
-                let tas = st.vel_body_mps.length();
-                let track = vel_ned.y.atan2(vel_ned.x);
-                d.step(self.aircraft.dt_s, tas, st.height_m().max(0.0))
-                    .map(|g| g.wind_ned_mps(track))
-                    .unwrap_or(DVec3::ZERO)
-            }
-            None => DVec3::ZERO,
-        };
+        // Strip sections with flaps move with the flaps: refresh when they changed.
+        refresh_flaps(
+            &mut self.interaction,
+            &mut self.flaps_for_strips,
+            self.aircraft.systems.flaps_deg,
+        );
+        let (turb_ail, turb_elev, gust_ned) = air_motion(
+            self.sine_turbulence.as_ref(),
+            self.dryden.as_mut(),
+            &self.aircraft,
+        );
         let field = WakeField(&self.encounter);
         let wake_present = self.encounter.field().is_some();
         let inputs = TickInputs {
@@ -349,4 +377,169 @@ impl Sim {
             motion,
         }
     }
+}
+
+impl Sim {
+    /// The freeze-tick correction of `wake::FreezeAim::PredictedPath`: fly the aircraft ahead
+    /// with `controls` held, find where its path passes the target line (the chosen core's axis
+    /// through the target point), shift the frozen pair across its axis by that miss, and repeat
+    /// until the predicted miss is under `freeze_aim_tolerance_m` or
+    /// `freeze_aim_max_predictions` predictions have been flown. Each prediction is an exact replica
+    /// of the coming ticks (same integrator, wake, Table IV inputs and Dryden gust stream), so a
+    /// pilot who holds the controls meets the core; the best correction found is kept.
+    fn aim_at_predicted_path(&mut self, controls: &PilotControls) -> AimReport {
+        let (tolerance_m, max_predictions) = self.scenario.encounter.as_ref().map_or(
+            (
+                wake::DEFAULT_FREEZE_AIM_TOLERANCE_M,
+                wake::DEFAULT_FREEZE_AIM_MAX_PREDICTIONS,
+            ),
+            |c| (c.freeze_aim_tolerance_m, c.freeze_aim_max_predictions),
+        );
+        let mut report = AimReport {
+            predictions: 0,
+            uncorrected_miss_m: f64::NAN,
+            predicted_miss_m: None,
+            shift_m: 0.0,
+            predicted_ticks: 0,
+        };
+        let mut total = DVec3::ZERO;
+        // (miss, placement) of the last prediction.
+        let mut last: Option<(f64, DVec3)> = None;
+        for k in 0..max_predictions {
+            let Some((miss, ticks)) = self.predict_pass(controls) else {
+                break;
+            };
+            report.predictions += 1;
+            report.predicted_ticks += ticks;
+            let d = miss.length();
+            if k == 0 {
+                report.uncorrected_miss_m = d;
+            }
+            if let Some((prev_d, prev_total)) = last
+                && d >= prev_d
+            {
+                // The last shift did not help (the wake's push outgrew it): back to the
+                // placement before it, whose predicted miss was smaller.
+                if self.encounter.correct_aim(prev_total - total).is_ok() {
+                    total = prev_total;
+                    report.predicted_miss_m = Some(prev_d);
+                }
+                break;
+            }
+            last = Some((d, total));
+            report.predicted_miss_m = Some(d);
+            if d < tolerance_m || self.encounter.correct_aim(miss).is_err() {
+                break;
+            }
+            total = self.encounter.aim_correction_ned_m();
+            // Not verified until the next prediction.
+            report.predicted_miss_m = None;
+        }
+        report.shift_m = total.length();
+        report
+    }
+
+    /// Fly a copy of the aircraft from now with `controls` held, through the current (frozen)
+    /// pair; the c.g.'s offset from the target line at the closest approach (interpolated
+    /// between ticks, across the axis), and the ticks flown. None without a placed pair.
+    fn predict_pass(&self, controls: &PilotControls) -> Option<(DVec3, u64)> {
+        let geom = *self.encounter.geometry()?;
+        self.encounter.field()?;
+        let mut ac = self.aircraft.clone();
+        let mut enc = self.encounter.clone();
+        let mut interaction = self.interaction.clone();
+        let mut flaps = self.flaps_for_strips;
+        let mut dryden = self.dryden.clone();
+        let dt = ac.dt_s;
+        let ttg = enc.time_to_go_s().unwrap_or(0.0).max(0.0);
+        let horizon_s = (ttg + AIM_PREDICTION_MARGIN_S).min(AIM_PREDICTION_MAX_S);
+        let n_max = (horizon_s / dt).ceil() as u64;
+        let offset = |enc: &EncounterState, p: DVec3| -> Option<DVec3> {
+            let pair = enc.field()?;
+            let frame = pair.frame();
+            let line = pair.core_ned_m(geom.side) + frame.ned_from_wake(geom.target_offset_wake_m);
+            let rel = p - line;
+            Some(rel - frame.axis_ned * rel.dot(frame.axis_ned))
+        };
+        let mut prev = offset(&enc, ac.state.pos_ned_m)?;
+        let mut best = prev;
+        let mut receding = 0u32;
+        for i in 1..=n_max {
+            refresh_flaps(&mut interaction, &mut flaps, ac.systems.flaps_deg);
+            let (ail, elev, gust) = air_motion(self.sine_turbulence.as_ref(), dryden.as_mut(), &ac);
+            let field = WakeField(&enc);
+            let inputs = TickInputs {
+                wind_ned_mps: gust,
+                field: enc
+                    .field()
+                    .map(|_| (&field as &dyn flight::WindField, interaction.model())),
+                turb_aileron_rad: ail,
+                turb_elevator_rad: elev,
+            };
+            ac.step(controls, &inputs);
+            let st = ac.state;
+            if ac.is_crashed() || !st.pos_ned_m.is_finite() {
+                return Some((best, i));
+            }
+            enc.update(ac.tick, ac.t_s(), st.pos_ned_m, st.vel_ned_mps())
+                .ok()?;
+            let now = offset(&enc, st.pos_ned_m)?;
+            // Closest point of the segment prev -> now to the line (the offsets are nearly
+            // linear over one tick).
+            let d = now - prev;
+            let s = if d.length_squared() > 0.0 {
+                (-prev.dot(d) / d.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let c = prev + d * s;
+            if c.length() < best.length() {
+                best = c;
+            }
+            // Past the target and moving away for a while: the closest approach is behind.
+            receding = if now.length() > prev.length() {
+                receding + 1
+            } else {
+                0
+            };
+            prev = now;
+            if i as f64 * dt > ttg && receding >= AIM_RECEDING_TICKS {
+                return Some((best, i));
+            }
+        }
+        Some((best, n_max))
+    }
+}
+
+/// Strip sections with flaps move with the flaps: refresh the interaction model when they moved.
+fn refresh_flaps(interaction: &mut Interaction, flaps_for_strips: &mut f64, flaps_deg: f64) {
+    if (flaps_deg - *flaps_for_strips).abs() > 1e-9 {
+        *flaps_for_strips = flaps_deg;
+        interaction.set_flaps_deg(flaps_deg);
+    }
+}
+
+/// This tick's Table IV equivalent aileron and elevator inputs (rad) and Dryden gust (NED, m/s)
+/// for the aircraft's state at the start of the tick. Advances the gust filters.
+fn air_motion(
+    sine: Option<&SineTurbulence>,
+    dryden: Option<&mut DrydenTurbulence>,
+    aircraft: &Aircraft,
+) -> (f64, f64, DVec3) {
+    let st = &aircraft.state;
+    let (ail, elev) = sine
+        .map(|s| s.inputs_rad(aircraft.t_s()))
+        .map_or((0.0, 0.0), |t| (t.aileron_rad, t.elevator_rad));
+    let gust = match dryden {
+        Some(d) => {
+            let vel_ned = st.vel_ned_mps();
+            let tas = st.vel_body_mps.length();
+            let track = vel_ned.y.atan2(vel_ned.x);
+            d.step(aircraft.dt_s, tas, st.height_m().max(0.0))
+                .map(|g| g.wind_ned_mps(track))
+                .unwrap_or(DVec3::ZERO)
+        }
+        None => DVec3::ZERO,
+    };
+    (ail, elev, gust)
 }

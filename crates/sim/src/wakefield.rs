@@ -2,7 +2,7 @@
 //! crate's `WindField` trait (the two crates do not know each other; this adapter joins them).
 
 use flight::WindField;
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use wake::EncounterState;
 
 pub struct WakeField<'a>(pub &'a EncounterState);
@@ -13,5 +13,15 @@ impl WindField for WakeField<'_> {
     }
     fn reaches(&self, center_ned_m: DVec3, radius_m: f64) -> bool {
         self.0.reaches(center_ned_m, radius_m)
+    }
+    fn wind_body_mps(
+        &self,
+        pos_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        points_body_m: [&[f64]; 3],
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        self.0
+            .wind_rigid_mps(pos_ned_m, ned_from_body, points_body_m, out_body_mps);
     }
 }

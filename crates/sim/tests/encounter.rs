@@ -41,11 +41,13 @@ fn uniform(rng: &mut ChaCha8Rng) -> f64 {
 /// Closest approaches to the chosen core over 200 runs with random inputs before the freeze and
 /// the controls centred and held after it. `loads`: false switches the wake's push off (a
 /// 0.001 m^2/s pair), which measures the repositioning itself.
-fn target_point_misses(loads: bool) -> Vec<f64> {
+fn target_point_misses(loads: bool, aim: wake::FreezeAim) -> Vec<f64> {
     let mut misses = Vec::new();
+    let mut predictions = Vec::new();
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     for run in 0..200 {
         let mut sc = short_table5();
+        sc.encounter.as_mut().unwrap().freeze_aim = aim;
         if !loads {
             sc.encounter.as_mut().unwrap().gamma0_m2ps = Some(0.001);
         }
@@ -66,8 +68,8 @@ fn target_point_misses(loads: bool) -> Vec<f64> {
                     };
                 }
             } else if held.is_none() {
-                // The pilot centres the controls at the freeze and holds them there.
-                held = Some(trim);
+                // From the freeze on the pilot holds the controls where they are.
+                held = Some(c);
             }
             let s = sim.step(&held.unwrap_or(c));
             if s.core_dist_m.is_finite() {
@@ -80,11 +82,14 @@ fn target_point_misses(loads: bool) -> Vec<f64> {
         }
         assert!(held.is_some(), "run {run}: the vortex never froze");
         misses.push(min_d);
+        if let Some(a) = sim.aim {
+            predictions.push((a.predictions, a.predicted_ticks, a.uncorrected_miss_m));
+        }
     }
     misses.sort_by(f64::total_cmp);
     let p = |q: f64| misses[((misses.len() - 1) as f64 * q) as usize];
     println!(
-        "closest approach to the core over {} runs (wake loads {}): min {:.3} m, median {:.3} m, p95 {:.3} m, max {:.3} m",
+        "closest approach to the core over {} runs (wake loads {}, aim {aim:?}): min {:.3} m, median {:.3} m, p95 {:.3} m, max {:.3} m",
         misses.len(),
         if loads { "on" } else { "off" },
         misses[0],
@@ -92,21 +97,40 @@ fn target_point_misses(loads: bool) -> Vec<f64> {
         p(0.95),
         misses[misses.len() - 1]
     );
+    if !predictions.is_empty() {
+        let n = predictions.len() as f64;
+        let max_pred = predictions.iter().map(|p| p.0).max().unwrap_or(0);
+        let mean_ticks = predictions.iter().map(|p| p.1 as f64).sum::<f64>() / n;
+        let max_ticks = predictions.iter().map(|p| p.1).max().unwrap_or(0);
+        let worst_uncorrected = predictions.iter().map(|p| p.2).fold(0.0, f64::max);
+        println!(
+            "  predicted-path aim: up to {max_pred} predictions, {mean_ticks:.0} ticks on average (max {max_ticks}), uncorrected predicted miss up to {worst_uncorrected:.2} m"
+        );
+    }
     misses
 }
 
 #[test]
 fn target_point_repositioning_meets_the_core() {
-    // The repositioning itself: the residual motion left by the random inputs at the freeze
-    // bends the path by up to a few metres in the last 2 s (measured: median 0.69 m, max 2.5 m).
-    let m = target_point_misses(false);
-    assert!(m[m.len() / 2] < 1.0, "median miss {} m", m[m.len() / 2]);
-    assert!(m[m.len() - 1] < 3.0, "worst miss {} m", m[m.len() - 1]);
-    // With the wake pushing: the aircraft crosses the other core and the downwash between the
-    // cores in the last 1.6 s and is thrown off by metres (docs/wake.md): the core is still
-    // met within one wing span.
-    let m = target_point_misses(true);
-    assert!(m[m.len() - 1] < 10.36, "worst miss {} m", m[m.len() - 1]);
+    // The criterion: over 200 runs with random inputs before the freeze and the
+    // controls held after it, the c.g. passes within 1 m of the chosen core's axis: with the
+    // wake's loads off (the geometry alone) and on (the wake pushing the aircraft on the way in).
+    for loads in [false, true] {
+        let m = target_point_misses(loads, wake::FreezeAim::PredictedPath);
+        assert!(
+            m[m.len() - 1] < 1.0,
+            "wake loads {loads}: worst miss {} m",
+            m[m.len() - 1]
+        );
+    }
+    // The seed's velocity-ray aim alone, for comparison (docs/wake.md): the residual rates of
+    // the random inputs bend the path by metres in the last 2 s.
+    let m = target_point_misses(false, wake::FreezeAim::VelocityRay);
+    assert!(m[m.len() / 2] < 2.0, "median miss {} m", m[m.len() / 2]);
+    assert!(
+        m[m.len() - 1] > 1.0,
+        "the velocity ray alone met every core: the comparison no longer shows anything"
+    );
 }
 
 fn fly(sc: Scenario, seconds: f64) -> (Sim, Vec<sim::record::Sample>) {
@@ -134,19 +158,60 @@ fn table5_encounter_excites_all_axes_roll_dominant() {
     let pitch = max(&|s| s.out.omega_dot_body_radps2.y);
     let yaw = max(&|s| s.out.omega_dot_body_radps2.z);
     let cl = max(&|s| s.wake_coeffs.x);
+    let cm = max(&|s| s.wake_coeffs.y);
+    let cn = max(&|s| s.wake_coeffs.z);
+    // Each induced moment over what its control can answer with (full deflection).
+    let a = &sim.params.data.aero;
+    let lim = &sim.params.data.controls;
+    let roll_ratio = cl / sim.aileron_max_cl();
+    let pitch_ratio = cm / (a.cm_de_per_rad * lim.elevator_down_limit_deg.to_radians()).abs();
+    let yaw_ratio = cn / (a.cn_dr_per_rad * lim.rudder_limit_deg.to_radians()).abs();
     let m = sim.metrics;
     println!(
-        "max |pdot| {roll:.3}, |qdot| {pitch:.3}, |rdot| {yaw:.3} rad/s^2, max |wake Cl| {cl:.4}; {m:?}"
+        "max |pdot| {roll:.3}, |qdot| {pitch:.3}, |rdot| {yaw:.3} rad/s^2; max |wake Cl| {cl:.4}, |Cm| {cm:.4}, |Cn| {cn:.4}; over full control: roll {roll_ratio:.2}, pitch {pitch_ratio:.2}, yaw {yaw_ratio:.2}; {m:?}"
     );
-    // The wake throws the c.g. a few metres off the target in the last second (see docs/wake.md).
     assert!(
-        m.min_core_dist_m.unwrap() < 5.0,
+        m.min_core_dist_m.unwrap() < 1.0,
         "core missed: {:?}",
         m.min_core_dist_m
     );
     assert!(roll > 0.5, "roll acceleration {roll}");
     assert!(pitch > 0.05 && yaw > 0.05, "pitch {pitch}, yaw {yaw}");
-    assert!(roll > 2.0 * pitch && roll > 2.0 * yaw, "roll not dominant");
+    // Roll dominant: the largest angular acceleration and the largest attitude upset. Crossing
+    // the core's centre at 15 deg, the fuselage and tail stations ahead of and behind the c.g.
+    // see the core on opposite sides, a pitching couple that peaks the pitch rate above the roll
+    // rate for a moment (docs/wake.md); the bank still grows largest.
+    // Over the encounter itself: from the first wake load to 3 s later (afterwards the held
+    // controls let the upset aircraft wander).
+    let t0 = sim.metrics.first_wake_t_s.unwrap();
+    let w: Vec<_> = v
+        .iter()
+        .filter(|s| s.out.t_s >= t0 && s.out.t_s <= t0 + 3.0)
+        .collect();
+    let dev = |f: &dyn Fn(&sim::record::Sample) -> f64| {
+        let f0 = f(w[0]);
+        w.iter()
+            .map(|s| {
+                let d = f(s) - f0;
+                // Wrap angles (heading) to +-180 deg.
+                (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+            })
+            .map(f64::abs)
+            .fold(0.0, f64::max)
+            .to_degrees()
+    };
+    let bank = dev(&|s| s.out.phi_rad);
+    let pitch_att = dev(&|s| s.out.theta_rad);
+    let heading = dev(&|s| s.out.psi_rad);
+    println!("attitude excursions: bank {bank:.1}, pitch {pitch_att:.1}, heading {heading:.1} deg");
+    assert!(
+        roll > pitch && roll > yaw,
+        "roll acceleration not the largest"
+    );
+    assert!(
+        bank > pitch_att && bank > 2.0 * heading,
+        "roll upset not dominant"
+    );
     assert!(m.max_bank_deg > 5.0, "bank {}", m.max_bank_deg);
     assert!(
         m.roll_control_ratio > 0.1,

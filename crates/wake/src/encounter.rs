@@ -124,6 +124,51 @@ pub struct EncounterConfig {
     /// Freeze when the distance to go along the velocity drops to this, m.
     #[serde(default)]
     pub freeze_distance_to_go_m: Option<f64>,
+    /// How the pair is placed on the freeze tick (default `predicted_path`).
+    #[serde(default)]
+    pub freeze_aim: FreezeAim,
+    /// `predicted_path`: a predicted miss below this ends the correction, m (default 0.02 m;
+    /// each further correction costs one more prediction of about 2 s of flight).
+    #[serde(default = "default_freeze_aim_tolerance_m")]
+    pub freeze_aim_tolerance_m: f64,
+    /// `predicted_path`: at most this many predictions (default 5). Each one but the last is
+    /// followed by a correction and checked by the next; with 1 the single correction is applied
+    /// unchecked (cheap: for sweeps whose pilot model moves the controls after the freeze anyway).
+    #[serde(default = "default_freeze_aim_max_predictions")]
+    pub freeze_aim_max_predictions: u32,
+}
+
+/// Default of `freeze_aim_max_predictions`.
+pub const DEFAULT_FREEZE_AIM_MAX_PREDICTIONS: u32 = 5;
+
+fn default_freeze_aim_max_predictions() -> u32 {
+    DEFAULT_FREEZE_AIM_MAX_PREDICTIONS
+}
+
+/// Default of `freeze_aim_tolerance_m`, m.
+pub const DEFAULT_FREEZE_AIM_TOLERANCE_M: f64 = 0.02;
+
+fn default_freeze_aim_tolerance_m() -> f64 {
+    DEFAULT_FREEZE_AIM_TOLERANCE_M
+}
+
+/// How the frozen pair is aimed.
+///
+/// The seed's repositioning points the c.g.'s *current velocity* at the target point. Over the
+/// seconds to go, rates left by the pilot's last inputs bend the path and the wake itself pushes
+/// the aircraft, so the core is missed by metres. With `predicted_path` the simulation that
+/// owns the aircraft flies it ahead from the freeze tick with the controls held (wake, turbulence
+/// and gusts included), and shifts the frozen pair across its axis until that predicted path
+/// passes through the target point (`EncounterState::correct_aim`). The wake crate only moves
+/// the pair; the prediction is the caller's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FreezeAim {
+    /// Correct the frozen placement so the predicted path meets the target point.
+    #[default]
+    PredictedPath,
+    /// Seed 001: the current velocity ray only.
+    VelocityRay,
 }
 
 fn default_true() -> bool {
@@ -153,6 +198,9 @@ impl EncounterConfig {
             encounter_time_s: None,
             freeze_time_to_go_s: None,
             freeze_distance_to_go_m: None,
+            freeze_aim: FreezeAim::default(),
+            freeze_aim_tolerance_m: DEFAULT_FREEZE_AIM_TOLERANCE_M,
+            freeze_aim_max_predictions: DEFAULT_FREEZE_AIM_MAX_PREDICTIONS,
         }
     }
 
@@ -285,6 +333,14 @@ impl EncounterConfig {
                 }
                 None => return Err(ConfigError::new(f(key), "an entry angle in deg", "none")),
             }
+        }
+        positive(&f("freeze_aim_tolerance_m"), self.freeze_aim_tolerance_m)?;
+        if !(1..=20).contains(&self.freeze_aim_max_predictions) {
+            return Err(ConfigError::new(
+                f("freeze_aim_max_predictions"),
+                "a whole number from 1 to 20",
+                self.freeze_aim_max_predictions,
+            ));
         }
         finite(&f("target_offset_right_m"), self.target_offset_right_m)?;
         finite(&f("target_offset_down_m"), self.target_offset_down_m)?;
@@ -543,6 +599,7 @@ pub struct EncounterState {
     freeze_time_s: Option<f64>,
     freeze_velocity_ned_mps: Option<DVec3>,
     predicted_shift_ned_m: DVec3,
+    aim_correction_ned_m: DVec3,
     target_ned_m: Option<DVec3>,
     time_to_go_s: Option<f64>,
     distance_to_go_m: Option<f64>,
@@ -563,6 +620,7 @@ impl EncounterState {
             freeze_time_s: None,
             freeze_velocity_ned_mps: None,
             predicted_shift_ned_m: DVec3::ZERO,
+            aim_correction_ned_m: DVec3::ZERO,
             target_ned_m: None,
             time_to_go_s: None,
             distance_to_go_m: None,
@@ -778,6 +836,39 @@ impl EncounterState {
         Ok(shift)
     }
 
+    /// Move the frozen pair (and its target point) by `shift_ned_m` across its axis: the
+    /// caller's correction of the aim from a predicted path (see `FreezeAim`). The component
+    /// along the axis is dropped, so the encounter's entry angles and timing are unchanged.
+    /// Only on the freeze tick, before the pair has evolved: later the pilot is already reacting
+    /// to the wake where it was.
+    pub fn correct_aim(&mut self, shift_ned_m: DVec3) -> Result<(), WakeError> {
+        check_finite_vec("shift_ned_m", shift_ned_m)?;
+        let on_freeze_tick = self.frozen && self.freeze_tick == self.last_tick;
+        let pair = match self.pair.as_mut() {
+            Some(p) if on_freeze_tick && p.elapsed_s() == 0.0 => p,
+            _ => {
+                return Err(WakeError::Input {
+                    what: "correct_aim",
+                    expected: "a call on the freeze tick, before the pair evolves",
+                    got: format!("frozen = {}, tick {:?}", self.frozen, self.last_tick),
+                });
+            }
+        };
+        let axis = pair.frame().axis_ned;
+        let shift = shift_ned_m - axis * shift_ned_m.dot(axis);
+        pair.translate(shift);
+        self.aim_correction_ned_m += shift;
+        if let Some(t) = self.target_ned_m.as_mut() {
+            *t += shift;
+        }
+        Ok(())
+    }
+
+    /// The total `correct_aim` shift applied on the freeze tick, NED, m (zero without one).
+    pub fn aim_correction_ned_m(&self) -> DVec3 {
+        self.aim_correction_ned_m
+    }
+
     /// The vortex pair, once placed (None: no encounter, or not yet placed).
     pub fn field(&self) -> Option<&VortexPair> {
         self.pair.as_ref().filter(|_| self.placed)
@@ -861,6 +952,22 @@ impl EncounterState {
         match self.field() {
             Some(p) => p.wind_ned_mps(points_ned_m, out),
             None => out.iter_mut().for_each(|o| *o = DVec3::ZERO),
+        }
+    }
+}
+
+impl EncounterState {
+    /// `VortexPair::wind_rigid_mps` of the placed pair; zero when there is none.
+    pub fn wind_rigid_mps(
+        &self,
+        origin_ned_m: DVec3,
+        ned_from_body: &glam::DMat3,
+        points_body_m: [&[f64]; 3],
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        match self.field() {
+            Some(p) => p.wind_rigid_mps(origin_ned_m, ned_from_body, points_body_m, out_body_mps),
+            None => out_body_mps.into_iter().for_each(|o| o.fill(0.0)),
         }
     }
 }

@@ -24,8 +24,9 @@ pub mod transport;
 pub mod turbulence;
 
 pub use encounter::{
-    AimMode, CoreConfig, DEFAULT_FREEZE_TIME_TO_GO_S, EncounterConfig, EncounterGeometry,
-    EncounterState, EncounterStatus, FreezeRule, entry_angles_rad, frame_for_entry,
+    AimMode, CoreConfig, DEFAULT_FREEZE_AIM_MAX_PREDICTIONS, DEFAULT_FREEZE_AIM_TOLERANCE_M,
+    DEFAULT_FREEZE_TIME_TO_GO_S, EncounterConfig, EncounterGeometry, EncounterState,
+    EncounterStatus, FreezeAim, FreezeRule, entry_angles_rad, frame_for_entry,
 };
 pub use error::{ConfigError, WakeError};
 pub use pair::{PairSpec, VortexPair, VortexSide, WakeFrame, WindField};

@@ -4,14 +4,14 @@
 //! generator's flight direction), the generator's RIGHT vortex turns counter-clockwise: downwash
 //! on its inboard side, upwash outboard; between the cores the flow goes down.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
 use crate::error::{
     ConfigError, WakeError, check_finite, check_finite_vec, non_negative, positive,
 };
-use crate::profile::{CoreModel, Truncation, VortexProfile};
+use crate::profile::{CoreModel, ShapeKernel, Truncation, VortexProfile};
 use crate::transport::{CrossState, Evolution, integrate};
 
 /// Sub-step cap of `step`: 10^7 RK4 steps of 0.05 s cover 5.8 days of wake life.
@@ -267,6 +267,11 @@ impl VortexPair {
             core_ned_m - frame.right_ned * (side.lateral_sign() * self.half_spacing_m);
     }
 
+    /// Move the pair by `delta_ned_m`, keeping its frame and evolution state.
+    pub fn translate(&mut self, delta_ned_m: DVec3) {
+        self.centre_ned_m += delta_ned_m;
+    }
+
     /// Advance the evolution by `dt_s` (deterministic; a no-op for the stationary pair except for
     /// the clocks).
     pub fn step(&mut self, dt_s: f64) -> Result<(), WakeError> {
@@ -385,6 +390,88 @@ impl VortexPair {
         self.frame.right_ned * v_right + self.frame.down_ned * v_down
     }
 
+    /// Induced velocity in body axes at points fixed in a rigid body at `origin_ned_m` with
+    /// attitude `ned_from_body`, the points and results as structure-of-arrays (m, m/s).
+    ///
+    /// This is the strip model's hot path: the cross-plane coordinates of each point are
+    /// `(origin - centre) . e + p_body . (ned_from_body^T e)`, so no NED position and no rotation
+    /// of the result are needed, and the core model is dispatched once per call instead of once
+    /// per point. Equal to `wind_ned_mps` of the same points rotated to body axes, to
+    /// rounding. Entries of the outputs beyond the shortest input are set to zero.
+    pub fn wind_rigid_mps(
+        &self,
+        origin_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        points_body_m: [&[f64]; 3],
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        let [px, py, pz] = points_body_m;
+        let [ox, oy, oz] = out_body_mps;
+        let n = px
+            .len()
+            .min(py.len())
+            .min(pz.len())
+            .min(ox.len())
+            .min(oy.len())
+            .min(oz.len());
+        for o in [&mut *ox, &mut *oy, &mut *oz] {
+            o[n..].fill(0.0);
+        }
+        let body_from_ned = ned_from_body.transpose();
+        let right_b = body_from_ned * self.frame.right_ned;
+        let down_b = body_from_ned * self.frame.down_ned;
+        let rel = origin_ned_m - self.centre_ned_m;
+        let axes = RigidAxes {
+            y0: rel.dot(self.frame.right_ned),
+            z0: rel.dot(self.frame.down_ned),
+            right_b,
+            down_b,
+        };
+        let pts = [&px[..n], &py[..n], &pz[..n]];
+        let out = [&mut ox[..n], &mut oy[..n], &mut oz[..n]];
+        // One copy of the loop per shape family.
+        match self.profile.kernel().0 {
+            ShapeKernel::Exp => self.rigid_loop::<{ ShapeKernel::EXP }>(&axes, pts, out),
+            ShapeKernel::BurnhamHallock => self.rigid_loop::<{ ShapeKernel::BH }>(&axes, pts, out),
+            ShapeKernel::Rankine => self.rigid_loop::<{ ShapeKernel::RANKINE }>(&axes, pts, out),
+        }
+    }
+
+    /// The loop of `wind_rigid_mps` for one shape family (a copy per family).
+    #[inline(always)]
+    fn rigid_loop<const KIND: u8>(
+        &self,
+        a: &RigidAxes,
+        [px, py, pz]: [&[f64]; 3],
+        [ox, oy, oz]: [&mut [f64]; 3],
+    ) {
+        let kind = ShapeKernel::from_u8(KIND);
+        let n = px.len();
+        let (py, pz) = (&py[..n], &pz[..n]);
+        let (ox, oy, oz) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);
+        let hs = self.half_spacing_m;
+        let got = self.gamma_over_tau;
+        let prof = &self.profile;
+        let (r, d) = (a.right_b, a.down_b);
+        for i in 0..n {
+            let y = a.y0 + (r.x * px[i] + r.y * py[i] + r.z * pz[i]);
+            let z = a.z0 + (d.x * px[i] + d.y * py[i] + d.z * pz[i]);
+            let z2 = z * z;
+            let dy_r = y - hs;
+            let dy_l = y + hs;
+            let r2_r = dy_r * dy_r + z2;
+            let r2_l = dy_l * dy_l + z2;
+            // As `velocity_at_ned_mps`: right core negative, v = om (axis x d).
+            let om_r = -got * prof.shape_of(kind, r2_r);
+            let om_l = got * prof.shape_of(kind, r2_l);
+            let v_right = -z * (om_r + om_l);
+            let v_down = om_r * dy_r + om_l * dy_l;
+            ox[i] = r.x * v_right + d.x * v_down;
+            oy[i] = r.y * v_right + d.y * v_down;
+            oz[i] = r.z * v_right + d.z * v_down;
+        }
+    }
+
     /// Batch query with a length check.
     pub fn try_wind_ned_mps(
         &self,
@@ -411,6 +498,16 @@ impl VortexPair {
             *o = DVec3::ZERO;
         }
     }
+}
+
+/// The wake's cross-plane axes seen from a rigid body (see `wind_rigid_mps`).
+struct RigidAxes {
+    /// Cross-plane coordinates of the body origin relative to the pair midpoint, m.
+    y0: f64,
+    z0: f64,
+    /// The wake's right and down unit vectors in body axes.
+    right_b: DVec3,
+    down_b: DVec3,
 }
 
 impl WindField for VortexPair {

@@ -27,6 +27,73 @@ const EXP_SATURATION_X: f64 = 40.0;
 /// `exp` is several times cheaper than `exp_m1`.
 const EXP_SERIES_X: f64 = 1e-3;
 
+/// `exp(x)` for `x` in `[-EXP_SATURATION_X, 0]`, within 2 ulp of the library function.
+///
+/// The Lamb-Oseen and Gaussian cores need one exponential per vortex and sample point, and the
+/// strip model samples 60 points at every RK4 stage, so the library call (an opaque function
+/// that no loop can vectorize) was a sixth of the in-wake step. This is Cody-Waite reduction
+/// `x = n ln2 + r`, `|r| <= ln2/2`, and the degree-12 Taylor polynomial of `exp(r)` (truncation
+/// below 3e-16 relative), scaled by `2^n` built in the exponent bits. Plain IEEE-754 `+ * -`
+/// and bit moves only (no fused multiply-add, no table), so every platform gives the same bits
+/// and the batch loops vectorize. Inputs below the range are clamped to it (the cores saturate
+/// there: `1 - exp(-40)` is 1.0 in f64); NaN propagates.
+#[inline(always)]
+pub fn exp_neg(x: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    // fdlibm's split of ln 2: `n * LN2_HI` is exact for |n| < 2^20.
+    const LN2_HI: f64 = 0.693_147_180_369_123_8;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    // 1.5 * 2^52: adding it rounds to the nearest integer, which lands in the low mantissa bits.
+    const SHIFTER: f64 = 6_755_399_441_055_744.0;
+    // Selects that keep a NaN (every comparison with it is false).
+    let x = if x < -EXP_SATURATION_X {
+        -EXP_SATURATION_X
+    } else {
+        x
+    };
+    let x = if x > 0.0 { 0.0 } else { x };
+    let t = x * LOG2E + SHIFTER;
+    let n = t - SHIFTER;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // 1 + r + r^2 q(r), q by Estrin's scheme over 1/k!, k = 2..12: the large terms are added
+    // last, which keeps the rounding within an ulp.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let c = &EXP_TAYLOR;
+    let q01 = c[2] + c[3] * r;
+    let q23 = c[4] + c[5] * r;
+    let q45 = c[6] + c[7] * r;
+    let q67 = c[8] + c[9] * r;
+    let q89 = c[10] + c[11] * r;
+    let q03 = q01 + q23 * r2;
+    let q47 = q45 + q67 * r2;
+    let q810 = q89 + c[12] * r2;
+    let q = (q03 + q47 * r4) + q810 * r8;
+    let p = 1.0 + (r + r2 * q);
+    // 2^n from the integer in t's low bits (n in [-58, 0]: a normal number).
+    let n_bits = t.to_bits().wrapping_sub(SHIFTER.to_bits());
+    let scale = f64::from_bits(n_bits.wrapping_add(1023) << 52);
+    p * scale
+}
+
+/// `1/k!` for `k = 0..=12`.
+const EXP_TAYLOR: [f64; 13] = [
+    1.0,
+    1.0,
+    0.5,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+];
+
 /// The core model of one vortex (its radial shape; the strength is given separately).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
@@ -134,6 +201,33 @@ impl Truncation {
     }
 }
 
+/// The untruncated shape family, for loops that dispatch once per batch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ShapeKernel {
+    /// Lamb-Oseen and Gaussian: `(1 - exp(-k r^2)) / r^2`.
+    Exp,
+    /// `1 / (r_c^2 + r^2)`.
+    BurnhamHallock,
+    /// `1/a^2` inside, `1/r^2` outside.
+    Rankine,
+}
+
+impl ShapeKernel {
+    /// Const-generic tags, so each batch loop is compiled for one family.
+    pub(crate) const EXP: u8 = 0;
+    pub(crate) const BH: u8 = 1;
+    pub(crate) const RANKINE: u8 = 2;
+
+    #[inline(always)]
+    pub(crate) const fn from_u8(tag: u8) -> ShapeKernel {
+        match tag {
+            Self::EXP => ShapeKernel::Exp,
+            Self::BH => ShapeKernel::BurnhamHallock,
+            _ => ShapeKernel::Rankine,
+        }
+    }
+}
+
 /// A ready-to-evaluate profile: core model plus optional truncation, with the constants of the
 /// hot loop precomputed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,22 +306,32 @@ impl VortexProfile {
     /// `f(r)/r` of the untruncated model as a function of `r^2`, 1/m^2.
     #[inline]
     fn shape_untruncated(&self, r2_m2: f64) -> f64 {
-        match self.core {
-            CoreModel::LambOseen { .. } | CoreModel::Gaussian { .. } => {
-                let x = r2_m2 * self.k_m2;
+        Self::untruncated(self.kernel().0, self.k_m2, r2_m2)
+    }
+
+    /// The untruncated `g(r^2)` of a shape family with the profile constant `k_m2`. The
+    /// exponential cores take the exact potential `1/r^2` where `1 - exp(-x)` rounds to 1, the
+    /// series `k (1 - x/2 + x^2/6 - x^3/24 + x^4/120)` near the axis (finite at `r = 0`), and
+    /// the inlined `exp_neg` in between. Branches, not selects: across a body most points are
+    /// far enough from a core to skip the exponential, and a point stays in its region from one
+    /// RK4 stage to the next, so the branches predict well.
+    #[inline(always)]
+    fn untruncated(kind: ShapeKernel, k_m2: f64, r2_m2: f64) -> f64 {
+        match kind {
+            ShapeKernel::Exp => {
+                let x = r2_m2 * k_m2;
                 if x > EXP_SATURATION_X {
                     1.0 / r2_m2
                 } else if x < EXP_SERIES_X {
-                    // (1 - e^-x)/r^2 = k (1 - x/2 + x^2/6 - x^3/24 + x^4/120): finite on the axis.
-                    self.k_m2 * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0))))
+                    k_m2 * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0))))
                 } else {
-                    (1.0 - (-x).exp()) / r2_m2
+                    (1.0 - exp_neg(-x)) / r2_m2
                 }
             }
-            CoreModel::BurnhamHallock { .. } => 1.0 / (self.k_m2 + r2_m2),
-            CoreModel::Rankine { .. } => {
-                if r2_m2 < self.k_m2 {
-                    1.0 / self.k_m2
+            ShapeKernel::BurnhamHallock => 1.0 / (k_m2 + r2_m2),
+            ShapeKernel::Rankine => {
+                if r2_m2 < k_m2 {
+                    1.0 / k_m2
                 } else {
                     1.0 / r2_m2
                 }
@@ -235,17 +339,36 @@ impl VortexProfile {
         }
     }
 
-    /// `g(r^2) = f(r)/r` including truncation, 1/m^2. Zero at and beyond the zero radius.
+    /// Which untruncated shape the batch loops should use (they dispatch once per call, not per
+    /// point, so each loop body is branch-free).
     #[inline]
-    pub fn shape_per_m2(&self, r2_m2: f64) -> f64 {
+    pub(crate) fn kernel(&self) -> (ShapeKernel, f64) {
+        let kind = match self.core {
+            CoreModel::LambOseen { .. } | CoreModel::Gaussian { .. } => ShapeKernel::Exp,
+            CoreModel::BurnhamHallock { .. } => ShapeKernel::BurnhamHallock,
+            CoreModel::Rankine { .. } => ShapeKernel::Rankine,
+        };
+        (kind, self.k_m2)
+    }
+
+    /// `shape_per_m2` for the shape family `kind` (from `kernel()`): the one implementation
+    /// behind the single-point and the batch queries, so both give the same bits.
+    #[inline(always)]
+    pub(crate) fn shape_of(&self, kind: ShapeKernel, r2_m2: f64) -> f64 {
         if r2_m2 <= self.model_r2_m2 {
-            self.shape_untruncated(r2_m2)
+            Self::untruncated(kind, self.k_m2, r2_m2)
         } else if r2_m2 < self.zero_r2_m2 {
             let r = r2_m2.sqrt();
             self.ramp_per_m2 * (self.zero_r_m - r) / r
         } else {
             0.0
         }
+    }
+
+    /// `g(r^2) = f(r)/r` including truncation, 1/m^2. Zero at and beyond the zero radius.
+    #[inline]
+    pub fn shape_per_m2(&self, r2_m2: f64) -> f64 {
+        self.shape_of(self.kernel().0, r2_m2)
     }
 
     /// Tangential speed at radius `r_m` for circulation `gamma_m2ps`, m/s (sign follows Gamma).

@@ -495,3 +495,64 @@ fn same_inputs_same_field() {
     };
     assert_eq!(run(), run());
 }
+
+/// `correct_aim` moves the frozen pair and its target across the axis only, and only on the
+/// freeze tick.
+#[test]
+fn aim_correction_moves_the_frozen_pair_across_its_axis_on_the_freeze_tick_only() {
+    let cfg = seed001(15.0, 0.0, VortexSide::Right, 91.44);
+    let mut enc = EncounterState::new(&cfg, None, 1.225).unwrap();
+    let speed = 59.0;
+    let g = -3.0_f64.to_radians();
+    let vel = DVec3::new(speed * g.cos(), 0.0, -speed * g.sin());
+    let mut p = glide_start(91.44, speed);
+    let dt = 0.005;
+    // Not frozen yet: refused.
+    enc.update(0, 0.0, p, vel).unwrap();
+    assert!(enc.correct_aim(DVec3::new(0.0, 1.0, 0.0)).is_err());
+    let mut tick = 0;
+    while !enc.is_frozen() {
+        tick += 1;
+        p += vel * dt;
+        enc.update(tick, tick as f64 * dt, p, vel).unwrap();
+    }
+    let pair = enc.field().unwrap().clone();
+    let target = enc.target_ned_m().unwrap();
+    let axis = pair.frame().axis_ned;
+    // A shift with a component along the axis: only the cross part is applied.
+    let shift = pair.frame().right_ned * 2.0 + pair.frame().down_ned * -1.0 + axis * 5.0;
+    enc.correct_aim(shift).unwrap();
+    let cross = shift - axis * shift.dot(axis);
+    let moved = enc.field().unwrap().centre_ned_m() - pair.centre_ned_m();
+    assert!((moved - cross).length() < 1e-12, "{moved} vs {cross}");
+    assert!((enc.target_ned_m().unwrap() - target - cross).length() < 1e-12);
+    assert!((enc.aim_correction_ned_m() - cross).length() < 1e-12);
+    assert_eq!(enc.field().unwrap().frame(), pair.frame());
+    // A non-finite shift is refused and changes nothing.
+    assert!(enc.correct_aim(DVec3::new(f64::NAN, 0.0, 0.0)).is_err());
+    // The next tick: too late.
+    p += vel * dt;
+    enc.update(tick + 1, (tick + 1) as f64 * dt, p, vel)
+        .unwrap();
+    assert!(enc.correct_aim(DVec3::new(0.0, 1.0, 0.0)).is_err());
+    assert!((enc.aim_correction_ned_m() - cross).length() < 1e-12);
+}
+
+#[test]
+fn freeze_aim_keys_parse_and_bad_values_are_named() {
+    let mut c = encounter(SEED001_TOML);
+    assert_eq!(c.freeze_aim, wake::FreezeAim::PredictedPath);
+    c.freeze_aim_max_predictions = 0;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(e.contains("freeze_aim_max_predictions"), "{e}");
+    let mut c = encounter(SEED001_TOML);
+    c.freeze_aim_tolerance_m = -1.0;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(e.contains("freeze_aim_tolerance_m"), "{e}");
+    let text = SEED001_TOML.replacen(
+        "[encounter]\n",
+        "[encounter]\nfreeze_aim = \"velocity_ray\"\n",
+        1,
+    );
+    assert_eq!(encounter(&text).freeze_aim, wake::FreezeAim::VelocityRay);
+}

@@ -277,3 +277,76 @@ fn bad_specs_are_rejected() {
     assert!(p.step(-1.0).is_err());
     assert!(p.step(f64::INFINITY).is_err());
 }
+
+/// The strip model's rigid-body query equals the NED query rotated to body axes, for every core
+/// model, with and without truncation, at points on an axis, in the cores, in the truncation
+/// ramp and beyond it.
+#[test]
+fn rigid_body_query_matches_the_ned_query_rotated_to_body_axes() {
+    let cores = [
+        CoreModel::lamb_oseen(GAMMA, 0.0002, 7.0),
+        CoreModel::BurnhamHallock { core_radius_m: 0.6 },
+        CoreModel::Gaussian { core_radius_m: 0.9 },
+        CoreModel::Rankine { core_radius_m: 1.1 },
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for core in cores {
+        for truncation in [None, Some(TRUNC)] {
+            let mut s = spec(truncation);
+            s.core = core;
+            let axis = DVec3::new(0.96, 0.2, 0.05);
+            let pair = VortexPair::new(s, DVec3::new(10.0, -4.0, -90.0), axis).unwrap();
+            let ned_from_body = glam::DMat3::from_quat(glam::DQuat::from_euler(
+                glam::EulerRot::ZYX,
+                0.4,
+                -0.2,
+                1.3,
+            ));
+            // Body origin on the right core's axis, so that point 0 sits exactly on it.
+            let origin = pair.core_ned_m(VortexSide::Right);
+            let mut pts = vec![DVec3::ZERO];
+            for _ in 0..200 {
+                let r = 30.0 * unit_uniform(&mut rng);
+                let u = DVec3::new(
+                    unit_uniform(&mut rng) - 0.5,
+                    unit_uniform(&mut rng) - 0.5,
+                    unit_uniform(&mut rng) - 0.5,
+                )
+                .normalize();
+                pts.push(u * r - DVec3::new(0.0, SPACING * unit_uniform(&mut rng), 0.0));
+            }
+            let px: Vec<f64> = pts.iter().map(|p| p.x).collect();
+            let py: Vec<f64> = pts.iter().map(|p| p.y).collect();
+            let pz: Vec<f64> = pts.iter().map(|p| p.z).collect();
+            let n = pts.len();
+            let (mut ox, mut oy, mut oz) = (vec![9.0; n + 3], vec![9.0; n + 3], vec![9.0; n + 3]);
+            pair.wind_rigid_mps(
+                origin,
+                &ned_from_body,
+                [&px, &py, &pz],
+                [&mut ox, &mut oy, &mut oz],
+            );
+            let ned: Vec<DVec3> = pts.iter().map(|p| origin + ned_from_body * *p).collect();
+            let mut want = vec![DVec3::ZERO; n];
+            pair.wind_ned_mps(&ned, &mut want);
+            let mut nonzero = 0;
+            for i in 0..n {
+                let w = ned_from_body.transpose() * want[i];
+                let got = DVec3::new(ox[i], oy[i], oz[i]);
+                assert!(
+                    (got - w).length() <= 1e-12 * (1.0 + w.length()),
+                    "{core:?} {truncation:?} point {i}: {got} vs {w}"
+                );
+                nonzero += usize::from(w.length() > 0.0);
+            }
+            assert!(nonzero > n / 4, "{core:?}: too few points in the field");
+            assert!(
+                ox[n..]
+                    .iter()
+                    .chain(&oy[n..])
+                    .chain(&oz[n..])
+                    .all(|v| *v == 0.0)
+            );
+        }
+    }
+}

@@ -285,3 +285,31 @@ fn bad_profiles_are_rejected_with_the_field_named() {
     .unwrap_err();
     assert!(e.to_string().contains("core.core_radius_m"), "{e}");
 }
+
+/// The vectorizable exponential of the exponential cores stays within 2 ulp of the library's
+/// over its whole range, is exact at 0 and saturates below it.
+#[test]
+fn fast_exponential_matches_the_library_to_two_ulp() {
+    let mut worst = 0.0f64;
+    let n = 200_000;
+    for i in 0..=n {
+        let x = -40.0 * i as f64 / n as f64;
+        let want = x.exp();
+        let got = wake::profile::exp_neg(x);
+        worst = worst.max(((got - want) / want).abs());
+    }
+    for x in [-1e-300, -1e-12, -0.5 * std::f64::consts::LN_2, -0.346_573_6] {
+        let want = f64::exp(x);
+        worst = worst.max(((wake::profile::exp_neg(x) - want) / want).abs());
+    }
+    assert!(
+        worst <= 2.0 * f64::EPSILON,
+        "worst relative error {worst:e}"
+    );
+    assert_eq!(wake::profile::exp_neg(0.0), 1.0);
+    assert_eq!(
+        wake::profile::exp_neg(-1000.0),
+        wake::profile::exp_neg(-40.0)
+    );
+    assert!(wake::profile::exp_neg(f64::NAN).is_nan());
+}

@@ -359,6 +359,9 @@ impl Recorder {
             extra,
         };
         let mut extra = summary;
+        for (k, v) in info.encounter {
+            extra.extra.entry(k).or_insert(v);
+        }
         if let Some(u) = &self.udp {
             extra
                 .extra
@@ -382,16 +385,30 @@ pub struct RunInfo {
     pub seed: u64,
     pub status: flight::FlightStatus,
     pub touchdown: Option<flight::Touchdown>,
+    /// The encounter metrics (`encounter_h_m`, `min_core_dist_m`, `max_bank_deg`, ...) and the
+    /// freeze-tick aim report, as top-level summary keys; empty without an encounter.
+    pub encounter: serde_json::Map<String, serde_json::Value>,
 }
 
 impl RunInfo {
     pub fn of(sim: &Sim) -> RunInfo {
+        let mut encounter = serde_json::Map::new();
+        if sim.scenario.encounter.as_ref().is_some_and(|e| e.enabled) {
+            if let Ok(serde_json::Value::Object(m)) = serde_json::to_value(sim.metrics) {
+                encounter.extend(m);
+            }
+            encounter.insert(
+                "aim".into(),
+                serde_json::to_value(sim.aim).unwrap_or(serde_json::Value::Null),
+            );
+        }
         RunInfo {
             scenario: sim.scenario.name.clone(),
             rate_hz: sim.scenario.sim.rate_hz,
             seed: sim.scenario.sim.seed,
             status: sim.aircraft.status.clone(),
             touchdown: sim.aircraft.touchdown,
+            encounter,
         }
     }
 }
