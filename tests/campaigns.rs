@@ -104,3 +104,41 @@ fn bad_campaign_and_corrupt_results_are_clear_errors() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("results.csv"), "{}", stderr(&o));
 }
+
+#[test]
+fn campaign_fly_with_the_pilot_model_rates_both_runs_and_resumes_done() {
+    let d = tempfile::tempdir().unwrap();
+    fs::write(d.path().join("two.toml"), two_run_campaign()).unwrap();
+    let args = [
+        "campaign",
+        "fly",
+        "two.toml",
+        "--pilot",
+        "A",
+        "--out",
+        "s",
+        "--pilot-model",
+    ];
+    let o = wakesim_stdin(d.path(), &args, TWO_RUN_ANSWERS, &[]);
+    assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
+    assert!(
+        stdout(&o).contains("Campaign complete: 2 runs rated"),
+        "{}",
+        stdout(&o)
+    );
+    for (run, hazardous) in [("run-00000", false), ("run-00001", true)] {
+        let dir = d.path().join("s/runs").join(run);
+        let a: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.join("answers.json")).unwrap()).unwrap();
+        assert_eq!(a["hazardous"], hazardous, "{a}");
+        assert!(
+            a["flown_by"].as_str().unwrap().contains("pilot model"),
+            "{a}"
+        );
+        assert!(dir.join("result.json").exists());
+    }
+    // Resuming a complete session flies nothing and asks nothing.
+    let o = wakesim_stdin(d.path(), &args, "", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("2 done"), "{}", stdout(&o));
+}

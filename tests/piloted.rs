@@ -18,7 +18,15 @@ impl Drop for Xvfb {
 }
 
 fn start_xvfb() -> (Xvfb, String) {
-    let n = 90 + (std::process::id() % 500);
+    // A display of its own for each test (they run in parallel threads of one process).
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = (0..)
+        .map(|_| {
+            90 + (std::process::id() % 300) * 4
+                + NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst)
+        })
+        .find(|n| !std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists())
+        .unwrap_or(99);
     let child = Command::new("Xvfb")
         .args([
             format!(":{n}").as_str(),
@@ -123,4 +131,180 @@ fn piloted_flight_under_xvfb_replays_byte_identically_and_renders() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(fs::read_dir(d.path().join("frames")).unwrap().count(), 3);
+}
+
+#[test]
+fn reset_restarts_the_flight_and_both_recordings_replay_byte_identically() {
+    let d = tempfile::tempdir().unwrap();
+    let (_x, display) = start_xvfb();
+    fs::write(
+        d.path().join("doublet.csv"),
+        "t_s,wheel,column\n0,0,0\n0.5,0.3,0.05\n1.0,-0.3,-0.05\n1.5,0,0\n",
+    )
+    .unwrap();
+    // The first flight is reset after 1 s; the second flies its 2 s and ends the session.
+    let o = Command::new(wakesim_bin())
+        .args([
+            "fly",
+            "--inputs",
+            "doublet.csv",
+            "--duration-s",
+            "2",
+            "--reset-after-s",
+            "1",
+            "--record",
+            "rec",
+            "--size",
+            "320x200",
+        ])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(d.path())
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "fly failed: {}\n{}",
+        stderr(&o),
+        stdout(&o)
+    );
+    let out = stdout(&o);
+    assert!(
+        out.contains("flight 1 ended by reset") && out.contains("flight 2 ended by duration"),
+        "{out}"
+    );
+    assert!(!d.path().join("rec-3").exists(), "only two flights");
+    for (dir, ticks, ended_by, flight) in [("rec", 200, "reset", 1), ("rec-2", 400, "duration", 2)]
+    {
+        let summary: serde_json::Value =
+            serde_json::from_slice(&fs::read(d.path().join(dir).join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["ticks"], ticks, "{dir}: {summary}");
+        assert_eq!(summary["ended_by"], ended_by, "{dir}: {summary}");
+        assert_eq!(summary["flight"], flight, "{dir}: {summary}");
+        assert_eq!(summary["mode"], "piloted");
+        let again = format!("{dir}-again");
+        let o = wakesim(d.path(), &["replay", dir, "--out", &again]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        for f in ["timeseries.csv", "motion.csv", "inputs.csv"] {
+            assert!(
+                fs::read(d.path().join(dir).join(f)).unwrap()
+                    == fs::read(d.path().join(&again).join(f)).unwrap(),
+                "the replay of {dir}/{f} differs"
+            );
+        }
+    }
+    // Both flights start from the same trimmed state: their first rows are the same.
+    let first_row = |dir: &str| {
+        fs::read_to_string(d.path().join(dir).join("timeseries.csv"))
+            .unwrap()
+            .lines()
+            .nth(1)
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(first_row("rec"), first_row("rec-2"));
+    // No hidden partial directory is left behind.
+    let leftovers: Vec<_> = fs::read_dir(d.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn campaign_flown_in_the_cockpit_records_and_rates_each_run() {
+    let d = tempfile::tempdir().unwrap();
+    let (_x, display) = start_xvfb();
+    fs::write(d.path().join("two.toml"), two_run_campaign()).unwrap();
+    fs::write(
+        d.path().join("wheel.csv"),
+        "t_s,wheel\n0,0\n0.5,0.2\n1.0,-0.2\n1.5,0\n",
+    )
+    .unwrap();
+    let o = wakesim_stdin(
+        d.path(),
+        &[
+            "campaign",
+            "fly",
+            "two.toml",
+            "--pilot",
+            "A",
+            "--out",
+            "s",
+            "--inputs",
+            "wheel.csv",
+            "--size",
+            "320x200",
+        ],
+        TWO_RUN_ANSWERS,
+        &[("DISPLAY", &display)],
+    );
+    assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
+    let out = stdout(&o);
+    assert!(out.contains("Campaign complete: 2 runs rated"), "{out}");
+    assert!(out.contains("Flown by: pilot\n"), "{out}");
+    let progress: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.path().join("s/progress.json")).unwrap()).unwrap();
+    assert_eq!(
+        progress["completed"].as_array().unwrap().len(),
+        2,
+        "{progress}"
+    );
+    let plan = wakesim(d.path(), &["campaign", "plan", "two.toml"]);
+    let plan = stdout(&plan);
+    for (run, hazardous, description) in [
+        ("run-00000", false, "mild roll"),
+        ("run-00001", true, "hard roll left"),
+    ] {
+        let dir = d.path().join("s/runs").join(run);
+        for f in [
+            "scenario.toml",
+            "inputs.csv",
+            "timeseries.csv",
+            "motion.csv",
+            "summary.json",
+            "answers.json",
+            "result.json",
+        ] {
+            assert!(dir.join(f).exists(), "{run} lacks {f}");
+        }
+        let a: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.join("answers.json")).unwrap()).unwrap();
+        assert_eq!(a["flown_by"], "pilot", "{a}");
+        assert_eq!(a["pilot"], "A");
+        assert_eq!(a["hazardous"], hazardous, "{a}");
+        assert_eq!(a["description"], description, "{a}");
+        let s: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(s["ended_by"], "inputs_end", "{s}");
+        assert_eq!(s["flown_by"], "pilot", "{s}");
+        assert_eq!(s["ticks"], 301, "{s}");
+        // The flight rules and the wake come from the plan: the run's line of `campaign plan`.
+        let index = run.trim_start_matches("run-").trim_start_matches('0');
+        let index = if index.is_empty() { "0" } else { index };
+        let line = plan
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(index))
+            .unwrap_or_else(|| panic!("run {index} not in the plan:\n{plan}"));
+        assert!(line.contains(s["rules"].as_str().unwrap()), "{line} vs {s}");
+        let sc = fs::read_to_string(dir.join("scenario.toml")).unwrap();
+        assert!(
+            sc.contains("[encounter"),
+            "{run}: no encounter in its scenario"
+        );
+        // Each run's recording replays byte for byte.
+        let again = format!("{run}-again");
+        let o = wakesim(
+            d.path(),
+            &["replay", &format!("s/runs/{run}"), "--out", &again],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            fs::read(dir.join("timeseries.csv")).unwrap()
+                == fs::read(d.path().join(&again).join("timeseries.csv")).unwrap(),
+            "the replay of {run} differs"
+        );
+    }
 }

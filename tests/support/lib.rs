@@ -37,3 +37,40 @@ pub fn stderr(o: &Output) -> String {
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// A two-run campaign for the `campaign fly` tests: the shipped sweep reduced to one Table V
+/// cell (1500 ft^2/s, 15 deg, 300 ft), the left vortex, no turbulence, one VFR and one IFR run,
+/// and runs of at most 20 s.
+pub fn two_run_campaign() -> String {
+    let full = include_str!("../../config/campaigns/table5-sweep.toml");
+    let head = &full[..full.find("[factors]").expect("[factors]")];
+    let tail = &full[full.find("[timing]").expect("[timing]")..];
+    let tail = tail.replace("max_duration_s = 120.0", "max_duration_s = 20.0");
+    format!(
+        "{head}[factors]\nvortex = [\"left\"]\nturbulence = [\"none\"]\nrules = [\"vfr\", \"ifr\"]\nreplicates = 1\nno_encounter_share = 0.0\n\n[[cells]]\ngamma0_m2ps = 139.4\npsi_wv_deg = [15.0]\ntheta_wv_deg = 0.0\nnominal_heights_ft = [300.0]\n\n{tail}"
+    )
+}
+
+/// Scripted answers to the questionnaire of two runs, each preceded by the Enter that flies
+/// it: the first run mild (continued, not hazardous), the second hazardous (aborted, vortex).
+pub const TWO_RUN_ANSWERS: &str = "\nmild roll\nc\nn\nnone\n1\n2\n1\n1\n\nhard roll left\na\ny\nv\nwheel to the stop\n3\n4\n3\n4\n";
+
+/// Run wakesim with `stdin` as its standard input and extra environment variables.
+pub fn wakesim_stdin(dir: &Path, args: &[&str], stdin: &str, env: &[(&str, &str)]) -> Output {
+    use std::io::Write;
+    let mut cmd = Command::new(wakesim_bin());
+    cmd.args(args)
+        .current_dir(dir)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let mut child = cmd.spawn().expect("wakesim starts");
+    if let Some(mut i) = child.stdin.take() {
+        // A session that stops early closes its stdin: a broken pipe here is its answer.
+        let _ = i.write_all(stdin.as_bytes());
+    }
+    child.wait_with_output().expect("wakesim runs")
+}

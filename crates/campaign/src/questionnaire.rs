@@ -46,7 +46,7 @@ pub struct Answers {
     pub run_index: u64,
     /// When the answers were given (UTC, from the caller's clock; never used in results).
     pub answered_utc: String,
-    /// Who flew the run: "pilot", or "pilot model (headless)" while the cockpit is not plugged in.
+    /// Who flew the run: "pilot" (the cockpit), or the pilot model (`campaign fly --pilot-model`).
     pub flown_by: String,
     /// (1) Briefly describe the vortex encounter.
     pub description: String,

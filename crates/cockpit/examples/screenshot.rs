@@ -1,6 +1,6 @@
 //! Renders one headless frame of a chosen scene and writes it as PNG.
 //!
-//! `cargo run -p cockpit --release --example screenshot -- OUT.png [approach|bank100|ifr|smoke|short]
+//! `cargo run -p cockpit --release --example screenshot -- OUT.png [approach|bank100|fd|ifr|smoke|short]
 //! [WIDTH HEIGHT]`
 
 use std::process::ExitCode;
@@ -27,6 +27,16 @@ fn scene(name: &str) -> Option<CockpitState> {
             s.turn_rate_radps = 3f64.to_radians();
             s.loc_dev_dots = 1.0;
             s.gs_dev_dots = -0.5;
+        }
+        "fd" => {
+            // Flight-director bars: fly up and right (below the path, left of the localizer).
+            s.ifr = true;
+            s.loc_dev_dots = -0.6;
+            s.gs_dev_dots = -0.8;
+            s.flight_director = cockpit::FdBars {
+                pitch_rad: Some(3f64.to_radians()),
+                bank_rad: Some(12f64.to_radians()),
+            };
         }
         "ifr" => {
             s.ifr = true;

@@ -83,6 +83,11 @@ pub(crate) mod palette {
     pub fn symbol() -> Rgba {
         srgb(255, 170, 0)
     }
+    /// Flight-director command bars: magenta, apart from the amber aircraft symbol, the white
+    /// ladder and the ball's blue and brown.
+    pub fn fd_bar() -> Rgba {
+        srgb(255, 80, 255)
+    }
     pub fn course() -> Rgba {
         srgb(230, 60, 210)
     }

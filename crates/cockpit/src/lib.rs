@@ -20,6 +20,7 @@ mod camera;
 mod color;
 mod config;
 mod error;
+mod flight_director;
 mod gpu;
 mod headless;
 mod image;
@@ -33,6 +34,10 @@ mod text;
 pub use camera::{Camera, HorizonLine, PixelRect, horizon_line_px, project_ned_to_px};
 pub use config::{ConfigError, RenderConfig};
 pub use error::CockpitError;
+pub use flight_director::{
+    FdBars, FdInputs, FdLateralConfig, FdPitchConfig, FdValidityConfig, FlightDirectorConfig,
+    flight_director,
+};
 pub use headless::HeadlessRenderer;
 pub use image::{Image, encode_png};
 pub use panel::{

@@ -268,6 +268,20 @@ impl PanelLayout {
         hsi_loc_pointer(g.center_px, g.radius_px, loc_dev_dots)
     }
 
+    /// Row of the flight director's pitch bar on the ADI (item 4) for a commanded pitch change,
+    /// px: on the ball's own pitch scale, so the bar sits where the commanded attitude is.
+    pub fn fd_pitch_bar_y_px(&self, pitch_change_rad: f64) -> f64 {
+        let g = self.gauge(Instrument::Adi);
+        fd_pitch_bar_y(g.center_px.y, g.radius_px, pitch_change_rad)
+    }
+
+    /// Column of the flight director's bank bar on the ADI (item 4) for a commanded bank
+    /// change, px.
+    pub fn fd_bank_bar_x_px(&self, bank_change_rad: f64) -> f64 {
+        let g = self.gauge(Instrument::Adi);
+        fd_bank_bar_x(g.center_px.x, g.radius_px, bank_change_rad)
+    }
+
     /// Centre of a gear status light (item 13): `Up`, `Down` or `Transit`, px.
     pub fn gear_light_px(&self, light: GearPosition) -> DVec2 {
         let g = self.gauge(Instrument::Gear);
@@ -279,6 +293,32 @@ impl PanelLayout {
         let g = self.gauge(Instrument::TurnBank);
         slip_ball(g.center_px, g.radius_px, lateral_specific_force_g, nz_g)
     }
+}
+
+/// ADI ball: radius per gauge radius, and degrees of pitch per ball radius.
+const ADI_BALL_RADIUS: f64 = 0.86;
+const ADI_DEG_PER_BALL_RADIUS: f64 = 28.0;
+/// The pitch bar's travel, deg of pitch change (it stays inside the ball; the law's own limit,
+/// `config/cockpit/flight_director.toml`, is smaller).
+const FD_PITCH_TRAVEL_DEG: f64 = 10.0;
+/// The bank bar's travel: `FD_BANK_TRAVEL` gauge radii at `FD_BANK_FULL_DEG` of bank change.
+const FD_BANK_FULL_DEG: f64 = 20.0;
+const FD_BANK_TRAVEL: f64 = 0.6;
+/// Half length of a command bar, gauge radii.
+const FD_BAR_HALF: f64 = 0.5;
+
+fn fd_pitch_bar_y(cy: f64, r: f64, pitch_change_rad: f64) -> f64 {
+    let deg = finite_or_zero(pitch_change_rad)
+        .to_degrees()
+        .clamp(-FD_PITCH_TRAVEL_DEG, FD_PITCH_TRAVEL_DEG);
+    // Pull up: the bar above the symbol (y grows downwards).
+    cy - deg * ADI_BALL_RADIUS * r / ADI_DEG_PER_BALL_RADIUS
+}
+
+fn fd_bank_bar_x(cx: f64, r: f64, bank_change_rad: f64) -> f64 {
+    let frac = (finite_or_zero(bank_change_rad).to_degrees() / FD_BANK_FULL_DEG).clamp(-1.0, 1.0);
+    // Roll right: the bar right of centre.
+    cx + frac * FD_BANK_TRAVEL * r
 }
 
 /// HSI rose centre and radius: shifted up-left to leave room for the deviation scales.
@@ -1155,8 +1195,8 @@ fn draw_adi(cx: &mut Ctx<'_>, c: Vec2, r: f32, s: &CockpitState) {
     round_face(cx, c, r);
     let (phi, theta, _) = s.euler_rad();
     let (phi, theta) = (phi as f32, theta as f32);
-    let ball_r = 0.86 * r;
-    let px_per_deg = ball_r / 28.0;
+    let ball_r = ADI_BALL_RADIUS as f32 * r;
+    let px_per_deg = ball_r / ADI_DEG_PER_BALL_RADIUS as f32;
     // World "down" as seen on the ball (y down): the horizon moves that way as the nose rises.
     let down = Vec2::new(phi.sin(), phi.cos());
     let along = Vec2::new(phi.cos(), -phi.sin());
@@ -1259,6 +1299,29 @@ fn draw_adi(cx: &mut Ctx<'_>, c: Vec2, r: f32, s: &CockpitState) {
         c + d * (ball_r - 0.13 * r) - n,
         palette::symbol(),
     );
+    // Flight-director command bars (cross-pointer style: a horizontal pitch bar, a vertical bank
+    // bar; fly the symbol to where they cross), under the aircraft symbol.
+    let bar_w = (0.04 * r).max(2.0);
+    let half = FD_BAR_HALF as f32 * r;
+    let (cd, rd) = (c.as_dvec2(), f64::from(r));
+    if let Some(p) = s.flight_director.pitch_rad.filter(|v| v.is_finite()) {
+        let y = fd_pitch_bar_y(cd.y, rd, p) as f32;
+        cx.d.line(
+            Vec2::new(c.x - half, y),
+            Vec2::new(c.x + half, y),
+            bar_w,
+            palette::fd_bar(),
+        );
+    }
+    if let Some(b) = s.flight_director.bank_rad.filter(|v| v.is_finite()) {
+        let x = fd_bank_bar_x(cd.x, rd, b) as f32;
+        cx.d.line(
+            Vec2::new(x, c.y - half),
+            Vec2::new(x, c.y + half),
+            bar_w,
+            palette::fd_bar(),
+        );
+    }
     // Fixed aircraft symbol.
     let w = (0.045 * r).max(2.0);
     for side in [-1.0f32, 1.0] {

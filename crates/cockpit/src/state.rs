@@ -2,6 +2,8 @@
 
 use glam::{DQuat, DVec3, EulerRot};
 
+use crate::flight_director::FdBars;
+
 /// Gear position as the gear status lights show it (seed 001 Table II item 13: UP, DOWN).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum GearPosition {
@@ -102,6 +104,9 @@ pub struct CockpitState {
     pub flaps_deg: f64,
     /// Item 13, gear status lights.
     pub gear: GearPosition,
+    /// Item 4, the attitude director's command bars (from [`crate::flight_director`]); each bar
+    /// is hidden while its command is `None` (the default: no valid ILS signal).
+    pub flight_director: FdBars,
     /// Instrument conditions: the outside view is uniform cloud, no horizon.
     pub ifr: bool,
     /// Vortex core axes for the optional smoke marking.
@@ -186,6 +191,7 @@ impl Default for CockpitState {
             rpm_right_pct: 88.0,
             flaps_deg: 38.0,
             gear: GearPosition::Down,
+            flight_director: FdBars::default(),
             ifr: false,
             vortex_cores: Vec::new(),
             smoke: false,

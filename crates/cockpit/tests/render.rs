@@ -6,8 +6,9 @@
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use cockpit::{
-    CockpitError, CockpitState, GearPosition, HeadlessRenderer, Image, Instrument, PanelLayout,
-    RenderConfig, VortexCore, dial_angle_rad, horizon_line_px, ivsi_angle_rad, project_ned_to_px,
+    CockpitError, CockpitState, FdBars, FdInputs, FlightDirectorConfig, GearPosition,
+    HeadlessRenderer, Image, Instrument, PanelLayout, RenderConfig, VortexCore, dial_angle_rad,
+    flight_director, horizon_line_px, ivsi_angle_rad, project_ned_to_px,
 };
 use glam::{DVec2, DVec3};
 
@@ -646,4 +647,115 @@ fn extreme_layouts_render() {
         );
     }
     r.set_config(&config()).expect("restore");
+}
+
+fn is_fd_magenta(p: [u8; 4]) -> bool {
+    p[0] > 200 && p[2] > 200 && p[1] < 150
+}
+
+/// Magenta pixels of the ADI face inside a box given in gauge radii about its centre.
+fn fd_pixels(img: &Image, c: DVec2, r: f64, x: (f64, f64), y: (f64, f64)) -> Vec<DVec2> {
+    let mut v = Vec::new();
+    for py in (c.y + y.0 * r) as i64..=(c.y + y.1 * r) as i64 {
+        for px_ in (c.x + x.0 * r) as i64..=(c.x + x.1 * r) as i64 {
+            if is_fd_magenta(px(img, px_, py)) {
+                v.push(DVec2::new(px_ as f64 + 0.5, py as f64 + 0.5));
+            }
+        }
+    }
+    v
+}
+
+fn mean(v: &[DVec2]) -> DVec2 {
+    v.iter().copied().sum::<DVec2>() / v.len().max(1) as f64
+}
+
+#[test]
+fn flight_director_bars_go_where_the_commands_say_and_hide_without_a_signal() {
+    let cfg: FlightDirectorConfig =
+        toml::from_str(include_str!("../../../config/cockpit/flight_director.toml"))
+            .expect("shipped flight director config");
+    let layout = PanelLayout::new(&config());
+    let adi = layout.gauge(Instrument::Adi);
+    let (c, r) = (adi.center_px, adi.radius_px);
+    // Below the glideslope, sinking at 6 m/s, left of the localizer, wings level.
+    let inputs = FdInputs {
+        gs_dev_dots: -1.5,
+        loc_dev_dots: -0.2,
+        track_error_rad: 0.0,
+        vertical_speed_mps: -6.0,
+        ground_speed_mps: 62.0,
+        glideslope_deg: 3.0,
+        bank_rad: 0.0,
+        pitch_rad: 0.0,
+    };
+    let bars = flight_director(&cfg, &inputs);
+    let (p, b) = (bars.pitch_rad.unwrap(), bars.bank_rad.unwrap());
+    assert!(p > 0.0 && b > 0.0, "fly up and right: {bars:?}");
+    let mut s = attitude(0.0, 0.0);
+    s.flight_director = bars;
+    let img = render(&s);
+    // The pitch bar's row, measured right of the bank bar; the bank bar's column, measured below
+    // the pitch bar and the aircraft symbol.
+    let bank_x = layout.fd_bank_bar_x_px(b);
+    assert!(bank_x > c.x + 0.1 * r, "bank bar right of centre");
+    let pitch_y = layout.fd_pitch_bar_y_px(p);
+    assert!(pitch_y < c.y - 0.1 * r, "pitch bar above centre");
+    let far_x = if bank_x > c.x {
+        (-0.48, -0.2)
+    } else {
+        (0.2, 0.48)
+    };
+    let row = fd_pixels(&img, c, r, far_x, (-0.45, 0.0));
+    assert!(row.len() > 4, "no pitch bar");
+    assert!(
+        (mean(&row).y - pitch_y).abs() < 1.0,
+        "pitch bar at {} px, expected {pitch_y}",
+        mean(&row).y
+    );
+    let col = fd_pixels(&img, c, r, (-0.7, 0.7), (0.2, 0.48));
+    assert!(col.len() > 4, "no bank bar");
+    assert!(
+        (mean(&col).x - bank_x).abs() < 1.0,
+        "bank bar at {} px, expected {bank_x}",
+        mean(&col).x
+    );
+    // Above the glideslope, sinking at 1 m/s, right of the localizer: the other way.
+    let bars = flight_director(
+        &cfg,
+        &FdInputs {
+            gs_dev_dots: 1.5,
+            loc_dev_dots: 0.2,
+            vertical_speed_mps: -1.0,
+            ..inputs
+        },
+    );
+    let (p, b) = (bars.pitch_rad.unwrap(), bars.bank_rad.unwrap());
+    assert!(p < 0.0 && b < 0.0, "fly down and left: {bars:?}");
+    s.flight_director = bars;
+    let img = render(&s);
+    let row = fd_pixels(&img, c, r, (0.2, 0.48), (0.0, 0.45));
+    assert!(
+        (mean(&row).y - layout.fd_pitch_bar_y_px(p)).abs() < 1.0 && mean(&row).y > c.y,
+        "pitch bar below centre: {:?}",
+        mean(&row)
+    );
+    let col = fd_pixels(&img, c, r, (-0.7, 0.7), (-0.48, -0.2));
+    assert!(
+        (mean(&col).x - layout.fd_bank_bar_x_px(b)).abs() < 1.0 && mean(&col).x < c.x,
+        "bank bar left of centre: {:?}",
+        mean(&col)
+    );
+    // No valid signal: no bars at all.
+    s.flight_director = FdBars::default();
+    let img = render(&s);
+    assert!(fd_pixels(&img, c, r, (-0.86, 0.86), (-0.86, 0.86)).is_empty());
+    // Only the glideslope valid: only the pitch bar.
+    s.flight_director = FdBars {
+        pitch_rad: Some(p),
+        bank_rad: None,
+    };
+    let img = render(&s);
+    assert!(fd_pixels(&img, c, r, (-0.7, 0.7), (-0.48, -0.2)).is_empty());
+    assert!(!fd_pixels(&img, c, r, (0.2, 0.48), (0.0, 0.45)).is_empty());
 }

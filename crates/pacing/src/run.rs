@@ -16,6 +16,9 @@ pub struct Wake {
     pub now: Duration,
     /// Whether the pacer is paused (inputs can still be read and the screen updated).
     pub paused: bool,
+    /// Slips counted so far, this wake-up's included: the pacer's own count (the one
+    /// `Pacer::summary` reports), so a status display never has to re-derive it.
+    pub slips: u64,
 }
 
 /// What the loop body asks for after a wake-up.
@@ -67,6 +70,7 @@ where
             steps,
             now,
             paused: pacer.is_paused(),
+            slips: pacer.slips(),
         };
         match body(wake) {
             LoopControl::Continue => {}

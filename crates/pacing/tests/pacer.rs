@@ -366,6 +366,39 @@ fn run_loop_paces_and_obeys_body_commands() {
 }
 
 #[test]
+fn run_loop_reports_the_pacers_own_slip_count() {
+    let clock = FakeClock::new();
+    let mut pacer = Pacer::new(cfg(200, 4), clock.now()).expect("valid config");
+    let stop = AtomicBool::new(false);
+    let mut wakes = 0_u64;
+    let mut seen = Vec::new();
+    run_fixed_rate(&clock, &mut pacer, &stop, |w| {
+        wakes += 1;
+        seen.push(w.slips);
+        // Two long stalls (each a slip) and one short one (caught up, no slip).
+        if matches!(wakes, 100 | 300) {
+            clock.inject_stall(Duration::from_millis(100));
+        }
+        if wakes == 200 {
+            clock.inject_stall(Duration::from_millis(12));
+        }
+        if wakes == 400 {
+            LoopControl::Stop
+        } else {
+            LoopControl::Continue
+        }
+    });
+    // The wake-up after each long stall already counts it.
+    assert_eq!(seen[99], 0);
+    assert_eq!(seen[100], 1);
+    assert_eq!(seen[299], 1);
+    assert_eq!(seen[300], 2);
+    assert_eq!(*seen.last().expect("wakes"), 2);
+    assert_eq!(pacer.slips(), 2);
+    assert_eq!(pacer.summary().slips, 2);
+}
+
+#[test]
 fn run_loop_honours_stop_flag() {
     let clock = FakeClock::new();
     let mut pacer = Pacer::new(cfg(200, 4), clock.now()).expect("valid config");

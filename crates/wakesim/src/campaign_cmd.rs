@@ -4,6 +4,9 @@
 //! read from a path; a campaign's `scenario` and `pilot` paths are relative to the campaign file.
 
 use crate::configs::{self, read_text};
+use crate::flights::EndedBy;
+use crate::flights::{self, SessionKind, Then};
+use crate::fly::{self, Director, FlightSpec, Step, WindowSession};
 use crate::outdir::PendingDir;
 use anyhow::{Context, Result, bail};
 use campaign::analysis::{self, LoadedDir};
@@ -12,9 +15,12 @@ use campaign::runner::{Recording, RunSetup, fly_recorded, scenario_for};
 use campaign::session::{FlySession, RunState};
 use campaign::sweep::{self, Shard, SweepInputs, SweepOptions};
 use campaign::{CampaignConfig, FlightRules, PilotConfig};
+use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use sim::Scenario;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 pub const TABLE5_TOML: &str = include_str!("../../../config/campaigns/table5.toml");
 pub const TABLE5_SWEEP_TOML: &str = include_str!("../../../config/campaigns/table5-sweep.toml");
@@ -48,6 +54,27 @@ pub struct FlyArgs {
     /// Session directory (created, or resumed if it holds this pilot's session).
     #[arg(long)]
     pub out: PathBuf,
+    /// Fly the runs with the pilot model, headless, instead of the cockpit (for demos and CI:
+    /// no window; the answers record that the pilot model flew).
+    #[arg(long)]
+    pub pilot_model: bool,
+    /// Cockpit: fly a scripted inputs file in every run instead of the devices (for demos and
+    /// CI; each run then ends when the file does).
+    #[arg(long, conflicts_with = "pilot_model")]
+    pub inputs: Option<PathBuf>,
+    /// Cockpit: end each run after this long, s (default: the campaign's max_duration_s; N ends
+    /// a run earlier).
+    #[arg(long, conflicts_with = "pilot_model")]
+    pub duration_s: Option<f64>,
+    /// Cockpit: joystick bindings (default: the embedded config/controls.toml).
+    #[arg(long, conflicts_with = "pilot_model")]
+    pub controls: Option<PathBuf>,
+    /// Cockpit: window size, WIDTHxHEIGHT pixels.
+    #[arg(long, default_value = "1280x720")]
+    pub size: String,
+    /// Cockpit: stream motion-platform packets to HOST:PORT (UDP, send only).
+    #[arg(long, conflicts_with = "pilot_model")]
+    pub motion_udp: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -231,32 +258,55 @@ fn plan(arg: &str, limit: usize) -> Result<()> {
     Ok(())
 }
 
-/// Flies one run of a campaign and writes its run directory (`scenario.toml`, `inputs.csv`,
-/// `timeseries.csv`, `summary.json`) at `out_dir`. The piloted cockpit plugs in here.
-pub trait RunFlyer {
-    fn fly_run(&mut self, scenario: &Scenario, rules: FlightRules, out_dir: &Path) -> Result<()>;
-    /// Who flies, as stored with the answers.
-    fn flown_by(&self) -> &str;
+/// One run of a campaign to fly.
+pub struct RunToFly<'a> {
+    pub scenario: &'a Scenario,
+    pub rules: FlightRules,
+    /// Where its run directory goes.
+    pub out_dir: &'a Path,
+    /// Its number in this session (from 1) and the campaign's run count.
+    pub number: u64,
+    pub total: usize,
 }
 
-/// The stand-in until the piloted mode is plugged in: the pilot model flies the run headless
-/// (to touchdown, ground impact, an established go-around or the run's time limit), and the
-/// answers record that it did.
+/// How a flown run ended, for the campaign loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunEnd {
+    /// The run is over and its directory complete: ask the questionnaire.
+    Flown,
+    /// The pilot quit (or closed the window): stop the session here. The run's directory is
+    /// complete, so a resume asks its questionnaire (it was flown, perhaps in part).
+    Quit,
+}
+
+/// Flies one run of a campaign and writes its run directory (`scenario.toml`, `inputs.csv`,
+/// `timeseries.csv`, `summary.json`, and from the cockpit `motion.csv`) at `out_dir`.
+pub trait RunFlyer {
+    fn fly_run(&mut self, run: &RunToFly<'_>) -> Result<RunEnd>;
+    /// Who flies, as stored with the answers.
+    fn flown_by(&self) -> &str;
+    /// Tell the pilot where the session stands (the cockpit shows it in the window).
+    fn show(&mut self, _message: &str) {}
+}
+
+/// The pilot model flies the run headless (to touchdown, ground impact, an established
+/// go-around or the run's time limit), and the answers record that it did: `--pilot-model`,
+/// for demos and CI.
 pub struct HeadlessPilotModel {
     pub pilot: PilotConfig,
     pub go_around_established_s: f64,
 }
 
 impl RunFlyer for HeadlessPilotModel {
-    fn fly_run(&mut self, scenario: &Scenario, rules: FlightRules, out_dir: &Path) -> Result<()> {
-        let pending = PendingDir::create(out_dir)?;
-        let text = scenario.to_toml();
+    fn fly_run(&mut self, run: &RunToFly<'_>) -> Result<RunEnd> {
+        let pending = PendingDir::create(run.out_dir)?;
+        let text = run.scenario.to_toml();
         let sc = Scenario::from_toml(&text, "resolved scenario")?;
         let mut rec = Recording::new(1);
         let sim = fly_recorded(
             sc,
             &self.pilot,
-            rules,
+            run.rules,
             self.go_around_established_s,
             &mut rec,
         )?;
@@ -285,11 +335,158 @@ impl RunFlyer for HeadlessPilotModel {
         )
         .context("cannot write summary.json")?;
         pending.commit()?;
-        Ok(())
+        Ok(RunEnd::Flown)
     }
 
     fn flown_by(&self) -> &str {
-        "pilot model (headless stand-in for the cockpit)"
+        "pilot model (headless, --pilot-model)"
+    }
+}
+
+/// What the campaign thread asks of the cockpit window.
+enum ToCockpit {
+    Show(String),
+    Fly(Box<FlyRequest>),
+}
+
+struct FlyRequest {
+    scenario: Scenario,
+    rules: FlightRules,
+    dir: PathBuf,
+    number: u64,
+    total: usize,
+    reply: Sender<Result<RunEnd>>,
+}
+
+/// The pilot in the cockpit: the campaign loop runs on its own thread (it blocks on the
+/// terminal) and hands each run to the window's session on the main thread, then waits for it.
+struct CockpitFlyer {
+    tx: Sender<ToCockpit>,
+}
+
+impl RunFlyer for CockpitFlyer {
+    fn fly_run(&mut self, run: &RunToFly<'_>) -> Result<RunEnd> {
+        let (reply, answer) = bounded(1);
+        self.tx
+            .send(ToCockpit::Fly(Box::new(FlyRequest {
+                scenario: run.scenario.clone(),
+                rules: run.rules,
+                dir: run.out_dir.to_path_buf(),
+                number: run.number,
+                total: run.total,
+                reply,
+            })))
+            .map_err(|_| anyhow::anyhow!("the cockpit window has closed"))?;
+        answer
+            .recv()
+            .map_err(|_| anyhow::anyhow!("the cockpit window closed during the run"))?
+    }
+
+    fn flown_by(&self) -> &str {
+        "pilot"
+    }
+
+    fn show(&mut self, message: &str) {
+        let _ = self.tx.send(ToCockpit::Show(message.to_string()));
+    }
+}
+
+/// The window side of a campaign: one flight per run the campaign thread sends, each into that
+/// run's directory; a reset flies the run again (the reset flight is kept beside it,
+/// `run-NNNNN-reset-K`, complete but not rated).
+struct CampaignDirector {
+    rx: Receiver<ToCockpit>,
+    current: Option<Box<FlyRequest>>,
+    restart: bool,
+    ended: bool,
+    message: String,
+    schedule: Option<Arc<sim::InputSchedule>>,
+    duration_s: Option<f64>,
+}
+
+impl CampaignDirector {
+    fn spec(&self, r: &FlyRequest) -> Result<FlightSpec> {
+        let (text, scenario) = crate::run::resolve_for_recording(r.scenario.clone())?;
+        let rate_hz = scenario.sim.rate_hz;
+        let mut extra = serde_json::Map::new();
+        extra.insert("flown_by".into(), "pilot".into());
+        extra.insert("rules".into(), r.rules.as_str().into());
+        let limit = fly::flight_limit(
+            self.duration_s,
+            self.schedule.as_deref(),
+            rate_hz,
+            Some(scenario.sim.duration_s),
+        );
+        Ok(FlightSpec {
+            text,
+            scenario,
+            dir: r.dir.clone(),
+            reset_dir: Some(flights::campaign_reset_dir(&r.dir, flights::occupied)),
+            ifr: r.rules == FlightRules::Ifr,
+            label: format!(
+                "run {} of {} ({})",
+                r.number,
+                r.total,
+                r.rules.as_str().to_uppercase()
+            ),
+            limit,
+            reset_at_tick: None,
+            extra,
+            metrics: true,
+        })
+    }
+}
+
+impl Director for CampaignDirector {
+    fn flight_ended(&mut self, ended_by: EndedBy) -> Result<()> {
+        match flights::then(SessionKind::Campaign, ended_by) {
+            Then::Restart => self.restart = true,
+            Then::RunDone => {
+                if let Some(r) = self.current.take() {
+                    self.message = format!(
+                        "Run {} complete: answer the questionnaire in the terminal",
+                        r.number
+                    );
+                    let _ = r.reply.send(Ok(RunEnd::Flown));
+                }
+            }
+            Then::End => {
+                if let Some(r) = self.current.take() {
+                    let _ = r.reply.send(Ok(RunEnd::Quit));
+                }
+                self.ended = true;
+            }
+        }
+        Ok(())
+    }
+
+    fn next(&mut self) -> Result<Step> {
+        if self.ended {
+            return Ok(Step::End);
+        }
+        if std::mem::take(&mut self.restart)
+            && let Some(r) = &self.current
+        {
+            return Ok(Step::Fly(Box::new(self.spec(r)?)));
+        }
+        match self.rx.try_recv() {
+            Ok(ToCockpit::Show(m)) => {
+                self.message = m;
+                Ok(Step::Wait(self.message.clone()))
+            }
+            Ok(ToCockpit::Fly(r)) => match self.spec(&r) {
+                Ok(spec) => {
+                    self.current = Some(r);
+                    Ok(Step::Fly(Box::new(spec)))
+                }
+                Err(e) => {
+                    let _ = r.reply.send(Err(e));
+                    Ok(Step::Wait(self.message.clone()))
+                }
+            },
+            Err(TryRecvError::Empty) => Ok(Step::Wait(self.message.clone())),
+            Err(TryRecvError::Disconnected) => Ok(Step::End),
+        }
     }
 }
 
@@ -301,14 +498,85 @@ fn utc_now() -> String {
 
 fn fly(a: FlyArgs) -> Result<()> {
     let ci = load_campaign(&a.campaign)?;
-    let mut flyer = HeadlessPilotModel {
-        pilot: ci.setup.pilot.clone(),
-        go_around_established_s: ci.setup.campaign.timing.go_around_established_s,
+    if a.pilot_model {
+        let mut flyer = HeadlessPilotModel {
+            pilot: ci.setup.pilot.clone(),
+            go_around_established_s: ci.setup.campaign.timing.go_around_established_s,
+        };
+        let stdin = std::io::stdin();
+        let mut input = stdin.lock();
+        let mut out = std::io::stdout();
+        return fly_session(&ci, &a.pilot, &a.out, &mut flyer, &mut input, &mut out);
+    }
+    let size = fly::parse_size(&a.size)?;
+    let schedule = fly::load_schedule(a.inputs.as_deref())?;
+    let input = fly::load_controls(a.controls.as_deref())?;
+    fly::check_seconds("--duration-s", a.duration_s)?;
+    // Refuse a session the campaign loop would refuse before a window opens for nothing.
+    FlySession::open(
+        &a.out,
+        &ci.setup,
+        &ci.campaign_text,
+        &ci.pilot_text,
+        &a.pilot,
+    )?;
+    let (tx, rx) = unbounded::<ToCockpit>();
+    let (pilot, out) = (a.pilot.clone(), a.out.clone());
+    // The terminal (prompts, questionnaire) on its own thread: the window's event loop must
+    // keep running on the main thread while the pilot types.
+    let terminal = std::thread::Builder::new()
+        .name("campaign".into())
+        .spawn(move || {
+            let mut flyer = CockpitFlyer { tx };
+            let stdin = std::io::stdin();
+            let mut input = stdin.lock();
+            let mut stdout = std::io::stdout();
+            let r = fly_session(&ci, &pilot, &out, &mut flyer, &mut input, &mut stdout);
+            if let Err(e) = &r {
+                flyer.show(&format!("Stopped: {e:#}"));
+            }
+            r
+        })?;
+    let director = CampaignDirector {
+        rx,
+        current: None,
+        restart: false,
+        ended: false,
+        message: "Campaign: see the terminal".into(),
+        schedule: schedule.clone(),
+        duration_s: a.duration_s,
     };
-    let stdin = std::io::stdin();
-    let mut input = stdin.lock();
-    let mut out = std::io::stdout();
-    fly_session(&ci, &a.pilot, &a.out, &mut flyer, &mut input, &mut out)
+    let shared = fly::Shared {
+        schedule,
+        motion_udp: a.motion_udp.clone(),
+        platform: None,
+        smoke: false,
+        flight_director: configs::flight_director()?,
+    };
+    let mut session = WindowSession::new(shared, director, input)?;
+    let ui = crate::window::run_window(size, &mut session);
+    let closed = session.was_closed();
+    let rest = session.finish();
+    // Dropping the session drops the director: a campaign thread waiting for a run learns
+    // that the window has gone.
+    drop(session);
+    ui?;
+    rest?;
+    // After a run ended by quitting or closing the window, the campaign thread stops at once;
+    // one blocked on the terminal (a prompt, the questionnaire) cannot be woken: leave it.
+    let t0 = Instant::now();
+    while !terminal.is_finished() && t0.elapsed() < Duration::from_secs(2) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    if terminal.is_finished() {
+        return terminal
+            .join()
+            .map_err(|_| anyhow::anyhow!("the campaign thread panicked"))?;
+    }
+    if closed {
+        println!("\nThe cockpit window was closed: session stopped. Resume with the same command.");
+    }
+    Ok(())
 }
 
 /// The campaign loop, on any terminal and any flyer.
@@ -333,6 +601,9 @@ fn fly_session<R: BufRead, W: Write>(
     while let Some((plan, state)) = session.next() {
         let number = session.progress.completed.len() as u64 + 1;
         if state == RunState::ToFly {
+            flyer.show(&format!(
+                "Run {number} of {total}: press Enter in the terminal to fly it (q to stop)"
+            ));
             write!(
                 out,
                 "\nRun {number} of {total}: press Enter to fly it, or q and Enter to stop here.\n> "
@@ -345,15 +616,32 @@ fn fly_session<R: BufRead, W: Write>(
             }
             let d = session.prepare_run_dir(plan.index)?;
             let sc = scenario_for(&ci.setup, &plan)?;
-            flyer
-                .fly_run(&sc, plan.rules, &d)
+            let run = RunToFly {
+                scenario: &sc,
+                rules: plan.rules,
+                out_dir: &d,
+                number,
+                total,
+            };
+            let end = flyer
+                .fly_run(&run)
                 .with_context(|| format!("run {number}"))?;
+            if end == RunEnd::Quit {
+                writeln!(
+                    out,
+                    "\nStopped during run {number}: its recording is kept, and resuming asks its questionnaire."
+                )?;
+                return Ok(());
+            }
             writeln!(
                 out,
                 "Run {number} flown ({} approach).",
                 plan.rules.as_str().to_uppercase()
             )?;
         } else {
+            flyer.show(&format!(
+                "Run {number}: answer the questionnaire in the terminal"
+            ));
             writeln!(
                 out,
                 "\nRun {number} of {total} was flown but not rated: the questionnaire again."
@@ -388,6 +676,7 @@ fn fly_session<R: BufRead, W: Write>(
         "\nCampaign complete: {total} runs rated. Analyse with `wakesim analyze {}`.",
         dir.display()
     )?;
+    flyer.show("Campaign complete");
     Ok(())
 }
 
@@ -541,4 +830,96 @@ pub fn analyze(a: AnalyzeArgs) -> Result<()> {
         report.figures.len()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request(dir: &Path, reply: Sender<Result<RunEnd>>) -> FlyRequest {
+        FlyRequest {
+            scenario: configs::load_scenario(None).unwrap(),
+            rules: FlightRules::Ifr,
+            dir: dir.to_path_buf(),
+            number: 3,
+            total: 8,
+            reply,
+        }
+    }
+
+    fn director(rx: Receiver<ToCockpit>) -> CampaignDirector {
+        CampaignDirector {
+            rx,
+            current: None,
+            restart: false,
+            ended: false,
+            message: String::new(),
+            schedule: None,
+            duration_s: None,
+        }
+    }
+
+    fn flies(step: Step) -> FlightSpec {
+        match step {
+            Step::Fly(s) => *s,
+            Step::Wait(m) => panic!("waits: {m}"),
+            Step::End => panic!("ends"),
+        }
+    }
+
+    #[test]
+    fn a_run_is_reset_into_a_side_dir_then_done_and_the_campaign_ends_with_its_thread() {
+        let (tx, rx) = unbounded();
+        let mut d = director(rx);
+        let run_dir = std::env::temp_dir().join(format!(
+            "wakesim-campaign-test-{}/runs/run-00003",
+            std::process::id()
+        ));
+        let (reply, answer) = bounded(1);
+        tx.send(ToCockpit::Show("Run 3 of 8: press Enter".into()))
+            .unwrap();
+        assert!(matches!(d.next().unwrap(), Step::Wait(m) if m.contains("press Enter")));
+        tx.send(ToCockpit::Fly(Box::new(request(&run_dir, reply))))
+            .unwrap();
+        let s = flies(d.next().unwrap());
+        assert_eq!(s.dir, run_dir);
+        assert!(s.ifr, "the plan's rules set the view");
+        assert_eq!(s.label, "run 3 of 8 (IFR)");
+        assert_eq!(
+            s.reset_dir.as_deref(),
+            Some(run_dir.with_file_name("run-00003-reset-1").as_path())
+        );
+        // The run's time limit is the campaign's (its scenario's duration).
+        assert_eq!(
+            s.limit,
+            Some((
+                (s.scenario.sim.duration_s * s.scenario.sim.rate_hz).round() as u64,
+                EndedBy::Duration
+            ))
+        );
+        // A reset flies the same run again and tells the campaign thread nothing yet.
+        d.flight_ended(EndedBy::Reset).unwrap();
+        let again = flies(d.next().unwrap());
+        assert_eq!((again.dir, again.text), (s.dir, s.text));
+        assert!(answer.try_recv().is_err());
+        // Next run: the run is done, the window asks for the questionnaire.
+        d.flight_ended(EndedBy::NextRun).unwrap();
+        assert_eq!(answer.try_recv().unwrap().unwrap(), RunEnd::Flown);
+        assert!(
+            matches!(d.next().unwrap(), Step::Wait(m) if m == "Run 3 complete: answer the questionnaire in the terminal")
+        );
+        // Quitting during a run stops the session.
+        let (reply, answer) = bounded(1);
+        tx.send(ToCockpit::Fly(Box::new(request(&run_dir, reply))))
+            .unwrap();
+        flies(d.next().unwrap());
+        d.flight_ended(EndedBy::Quit).unwrap();
+        assert_eq!(answer.try_recv().unwrap().unwrap(), RunEnd::Quit);
+        assert!(matches!(d.next().unwrap(), Step::End));
+        // And a campaign thread that finished ends the session too.
+        let (tx, rx) = unbounded::<ToCockpit>();
+        let mut d = director(rx);
+        drop(tx);
+        assert!(matches!(d.next().unwrap(), Step::End));
+    }
 }

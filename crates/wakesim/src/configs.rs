@@ -12,6 +12,17 @@ pub const TABLE4_TOML: &str = include_str!("../../../config/turbulence/table4.to
 pub const DRYDEN_TOML: &str = include_str!("../../../config/turbulence/dryden.toml");
 pub const S01_TOML: &str = include_str!("../../../config/washout/s01.toml");
 pub const GENERIC_HEXAPOD_TOML: &str = include_str!("../../../config/platforms/generic-6-6.toml");
+pub const FLIGHT_DIRECTOR_TOML: &str = include_str!("../../../config/cockpit/flight_director.toml");
+
+/// The ADI's flight-director gains and limits (embedded `config/cockpit/flight_director.toml`).
+pub fn flight_director() -> Result<cockpit::FlightDirectorConfig> {
+    let origin = "embedded config/cockpit/flight_director.toml";
+    let cfg: cockpit::FlightDirectorConfig =
+        toml::from_str(FLIGHT_DIRECTOR_TOML).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+    cfg.validate()
+        .map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+    Ok(cfg)
+}
 
 /// Embedded scenarios by name (`--scenario NAME` works without a file).
 pub const SCENARIOS: &[(&str, &str)] = &[

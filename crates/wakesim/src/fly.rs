@@ -1,27 +1,44 @@
-//! `wakesim fly`: the piloted real-time mode.
+//! `wakesim fly`: the piloted real-time mode, as a session of flights in one window.
+//!
+//! winit allows one event loop per process, so the window hosts a sequence of flights: a reset
+//! ends the current flight (its recording is completed) and starts the same scenario again from
+//! its trimmed initial state into a new run directory. Every flight has its own sim thread,
+//! recorder and run directory, so each recording is one continuous run that `wakesim replay`
+//! reproduces byte for byte. What is flown next is a [`Director`]'s decision: [`PlainDirector`]
+//! here, the campaign's in `campaign_cmd.rs`.
 //!
 //! Threads and links (crossbeam channels; every message carries the sim tick):
-//! - main thread: winit event loop, cockpit rendering, keyboard events -> input thread;
-//! - input thread: joysticks (gilrs) and keyboard -> cockpit controls -> sim thread;
-//! - sim thread: owns the clock; steps the model at a fixed rate on absolute deadlines, consuming
-//!   the latest controls at each tick (that is what `inputs.csv` records and what replays);
-//!   publishes frames to the renderer (latest wins, never blocks) and ticks to the recorder;
-//! - recorder thread: writes the run directory as it goes, flushed every second.
+//! - main thread: winit event loop, cockpit rendering, the session (starts and ends flights),
+//!   keyboard events -> input thread;
+//! - input thread (one per session, so joysticks stay known across flights): joysticks (gilrs)
+//!   and keyboard -> cockpit controls -> the current flight's sim thread; commands pressed
+//!   between flights go back to the session;
+//! - sim thread (one per flight): owns the clock; steps the model at a fixed rate on absolute
+//!   deadlines, consuming the latest controls at each tick (that is what `inputs.csv` records and
+//!   what replays); publishes frames to the renderer (latest wins, never blocks) and ticks to the
+//!   recorder;
+//! - recorder thread (one per flight): writes the run directory as it goes (in a hidden sibling,
+//!   renamed into place when complete), flushed every second.
 
 use crate::configs::{load_scenario, read_text};
-use crate::outdir::default_run_dir;
+use crate::flights::{EndedBy, SessionKind, Then, first_free, occupied, record_dir, then};
+use crate::outdir::{PendingDir, default_run_dir};
 use crate::run::{Recorder, RunInfo, print_summary, resolve_for_recording};
 use crate::view::{ViewSetup, blend};
-use anyhow::{Context, Result, bail};
+use crate::window::Session as _;
+use anyhow::{Context, Result, anyhow, bail};
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use flight::PilotControls;
 use input::{CockpitInput, Command, ControlsConfig, JoystickPoller};
-use pacing::{Clock, LoopControl, Pacer, PacerConfig, RealClock, run_fixed_rate};
+use pacing::{Clock, LoopControl, Pacer, PacerConfig, RealClock, RunOutcome, run_fixed_rate};
+use serde_json::{Map, Value};
 use sim::record::Sample;
-use sim::{InputSchedule, Sim};
+use sim::summary::Summary;
+use sim::{InputSchedule, Scenario, Sim};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 pub const CONTROLS_TOML: &str = include_str!("../../../config/controls.toml");
@@ -40,15 +57,21 @@ pub struct FlyArgs {
     /// Stream motion-platform packets to HOST:PORT (UDP, send only).
     #[arg(long)]
     pub motion_udp: Option<String>,
-    /// Recording directory (default: a new time-stamped folder under runs/).
+    /// Recording directory of the first flight; flights after a reset go to DIR-2, DIR-3, ...
+    /// (default: a new time-stamped folder under runs/ for each flight).
     #[arg(long)]
     pub record: Option<PathBuf>,
-    /// Fly a recorded or scripted inputs file instead of the devices.
+    /// Fly a recorded or scripted inputs file instead of the devices (each flight flies it from
+    /// the start; the keyboard's pause, reset, next-run and quit keys still work).
     #[arg(long)]
     pub inputs: Option<PathBuf>,
-    /// End the flight by itself after this long, s.
+    /// End each flight by itself after this long, s (the session ends with it).
     #[arg(long)]
     pub duration_s: Option<f64>,
+    /// Scripted reset for demos and CI: the first flight is reset (as if R were pressed) after
+    /// this long, s; the flight after it runs as usual.
+    #[arg(long)]
+    pub reset_after_s: Option<f64>,
     /// Joystick bindings (default: the embedded config/controls.toml).
     #[arg(long)]
     pub controls: Option<PathBuf>,
@@ -61,24 +84,6 @@ pub struct FlyArgs {
     /// Stewart-platform geometry: also record legs.csv (six leg lengths per motion command).
     #[arg(long)]
     pub platform: Option<PathBuf>,
-}
-
-/// A frame for the renderer.
-#[derive(Clone, Copy)]
-struct Frame {
-    sample: Sample,
-    slips: u64,
-    paused: bool,
-}
-
-enum InputMsg {
-    Controls(PilotControls),
-    Command(Command),
-}
-
-enum RecMsg {
-    Tick(u64, PilotControls, Box<Sample>),
-    Finish(RunInfo, Box<serde_json::Map<String, serde_json::Value>>),
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
@@ -99,199 +104,570 @@ pub fn parse_size(s: &str) -> Result<(u32, u32)> {
     Ok((w, h))
 }
 
-pub fn fly(args: FlyArgs) -> Result<()> {
-    let mut sc = load_scenario(args.scenario.as_deref())?;
-    if let Some(r) = args.rate_hz {
-        sc.sim.rate_hz = r as f64;
+/// A positive, finite number of seconds, or a clear error naming the option.
+pub fn check_seconds(opt: &str, v: Option<f64>) -> Result<()> {
+    if let Some(d) = v.filter(|d| !(d.is_finite() && *d > 0.0)) {
+        bail!("{opt} {d}: expected a positive number of seconds");
     }
-    if sc.sim.rate_hz.fract() != 0.0 {
-        bail!(
-            "the piloted mode needs a whole-number rate; the scenario has {} Hz",
-            sc.sim.rate_hz
-        );
-    }
-    sc.validate()
-        .context("scenario with command-line overrides")?;
-    let (w, h) = parse_size(&args.size)?;
-    let schedule = match &args.inputs {
-        Some(p) => Some(InputSchedule::parse(
-            &read_text(p)?,
-            &p.display().to_string(),
-        )?),
-        None => None,
-    };
-    let controls_cfg = match &args.controls {
+    Ok(())
+}
+
+/// The controls file: `--controls FILE` or the embedded one, checked by building the input.
+pub fn load_controls(path: Option<&Path>) -> Result<CockpitInput> {
+    let cfg = match path {
         Some(p) => ControlsConfig::from_toml_str(&read_text(p)?)
             .with_context(|| format!("in {}", p.display()))?,
         None => {
             ControlsConfig::from_toml_str(CONTROLS_TOML).context("embedded config/controls.toml")?
         }
     };
-    if let Some(d) = args.duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
-        bail!("--duration-s {d}: expected a positive number of seconds");
-    }
-    let (text, sc) = resolve_for_recording(sc)?;
-    let sim = Sim::new(sc)?;
-    let dir = args
-        .record
-        .clone()
-        .unwrap_or_else(|| default_run_dir("fly"));
-    if dir.exists()
-        && std::fs::read_dir(&dir)
-            .map(|mut d| d.next().is_some())
-            .unwrap_or(false)
-    {
-        bail!(
-            "{} already exists and is not empty: choose another --record",
-            dir.display()
-        );
-    }
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut recorder = Recorder::create(&dir, &text, sim.scenario.sim.output_every_ticks())?;
-    recorder.udp = args
-        .motion_udp
-        .as_deref()
-        .map(crate::motion_cmd::MotionSender::new)
-        .transpose()?;
-    crate::run::attach_hexapod(&mut recorder, &dir, args.platform.as_deref())?;
-    let view = ViewSetup::new(&sim.scenario, args.ifr, args.smoke);
-    let scenario_name = sim.scenario.name.clone();
-    let rate_hz = sim.scenario.sim.rate_hz as u32;
-    let max_ticks = args
-        .duration_s
-        .map(|d| (d * rate_hz as f64).round() as u64)
-        .or_else(|| {
-            schedule
-                .as_ref()
-                .map(|s| s.span_ticks(1.0 / rate_hz as f64))
-        });
-
-    let stop = Arc::new(AtomicBool::new(false));
-    let (ctl_tx, ctl_rx) = unbounded::<InputMsg>();
-    let (key_tx, key_rx) = unbounded::<(String, bool)>();
-    let (frame_tx, frame_rx) = bounded::<Frame>(4);
-    let (rec_tx, rec_rx) = unbounded::<RecMsg>();
-
-    let rec_dir = dir.clone();
-    let dt_s = sim.dt_s();
-    let rec_thread = std::thread::Builder::new()
-        .name("recorder".into())
-        .spawn(move || recorder_thread(recorder, &rec_dir, dt_s, rec_rx))?;
-
-    // Device warnings (unplugged stick, keyboard-only fallback) for the status line.
-    let warnings = Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
-    let input_thread = if schedule.is_none() {
-        let stop = stop.clone();
-        let trim = sim.trim_controls();
-        let tx = ctl_tx.clone();
-        let w = warnings.clone();
-        Some(
-            std::thread::Builder::new()
-                .name("input".into())
-                .spawn(move || input_thread(controls_cfg, trim, key_rx, tx, stop, w))?,
-        )
-    } else {
-        None
-    };
-
-    let sim_stop = stop.clone();
-    let sim_thread = std::thread::Builder::new()
-        .name("sim".into())
-        .spawn(move || {
-            sim_thread(
-                sim, schedule, rate_hz, max_ticks, ctl_rx, frame_tx, rec_tx, sim_stop,
-            )
-        })?;
-
-    let frames = LiveFrames {
-        rx: frame_rx,
-        view,
-        prev: None,
-        last: None,
-        done: false,
-        dt_s: 1.0 / rate_hz as f64,
-        paused: false,
-        rate_hz,
-        recording: dir.display().to_string(),
-        motion: if args.motion_udp.is_some() {
-            "motion UDP"
-        } else {
-            "motion off"
-        },
-        tick_rate: (Instant::now(), 0, 0.0),
-        warnings,
-    };
-    drop(ctl_tx);
-    let title = format!(
-        "wakesim: {} (recording to {})",
-        scenario_name,
-        dir.display()
-    );
-    let ui = crate::window::run_window((w, h), frames, key_tx, stop.clone(), title);
-    stop.store(true, Ordering::Release);
-    let sim_result = sim_thread
-        .join()
-        .map_err(|_| anyhow::anyhow!("the simulation thread panicked"))?;
-    if let Some(t) = input_thread {
-        t.join().ok();
-    }
-    let summary = rec_thread
-        .join()
-        .map_err(|_| anyhow::anyhow!("the recorder thread panicked"))??;
-    sim_result?;
-    ui?;
-    print_summary(&summary, &dir);
-    Ok(())
+    let what = path.map_or("embedded config/controls.toml".to_string(), |p| {
+        p.display().to_string()
+    });
+    CockpitInput::new(cfg).with_context(|| format!("in {what}"))
 }
 
-/// The renderer's side: the two latest sim frames, blended by wall time between ticks.
+/// The inputs file of `--inputs`, parsed.
+pub fn load_schedule(path: Option<&Path>) -> Result<Option<Arc<InputSchedule>>> {
+    path.map(|p| {
+        InputSchedule::parse(&read_text(p)?, &p.display().to_string())
+            .map(Arc::new)
+            .map_err(anyhow::Error::from)
+    })
+    .transpose()
+}
+
+/// When a flight ends by itself: `--duration-s`, else the end of `--inputs`, else `fallback_s`
+/// (a campaign run's time limit), else never.
+pub fn flight_limit(
+    duration_s: Option<f64>,
+    schedule: Option<&InputSchedule>,
+    rate_hz: f64,
+    fallback_s: Option<f64>,
+) -> Option<(u64, EndedBy)> {
+    let ticks = |s: f64| (s * rate_hz).round() as u64;
+    match (duration_s, schedule, fallback_s) {
+        (Some(d), _, _) => Some((ticks(d), EndedBy::Duration)),
+        (None, Some(s), _) => Some((s.span_ticks(1.0 / rate_hz), EndedBy::InputsEnd)),
+        (None, None, Some(f)) => Some((ticks(f), EndedBy::Duration)),
+        (None, None, None) => None,
+    }
+}
+
+/// The rate of a scenario as the pacer needs it: a whole number of Hz.
+fn whole_rate_hz(sc: &Scenario) -> Result<u32> {
+    let r = sc.sim.rate_hz;
+    if r.fract() != 0.0 || !(1.0..=u32::MAX as f64).contains(&r) {
+        bail!("the piloted mode needs a whole-number rate; the scenario has {r} Hz");
+    }
+    Ok(r as u32)
+}
+
+/// One flight to fly.
+pub struct FlightSpec {
+    /// The resolved scenario text (what `scenario.toml` holds) and the scenario read back from it.
+    pub text: String,
+    pub scenario: Scenario,
+    /// Where the recording goes.
+    pub dir: PathBuf,
+    /// Where it goes instead when the flight ends by a reset (None: `dir`).
+    pub reset_dir: Option<PathBuf>,
+    pub ifr: bool,
+    /// What the status line and the title call this flight ("flight 2", "run 3 of 8 (IFR)").
+    pub label: String,
+    /// End by itself at this tick, and why.
+    pub limit: Option<(u64, EndedBy)>,
+    /// Scripted reset at this tick (`--reset-after-s`).
+    pub reset_at_tick: Option<u64>,
+    /// Added to `summary.json`.
+    pub extra: Map<String, Value>,
+    /// Also store the encounter metrics in `summary.json` (campaign runs, as the headless flyer).
+    pub metrics: bool,
+}
+
+/// What the session does now.
+pub enum Step {
+    Fly(Box<FlightSpec>),
+    /// No flight: show this on the status line and ask again on the next pass.
+    Wait(String),
+    End,
+}
+
+/// Decides what a window session flies.
+pub trait Director {
+    /// A flight ended; its directory is complete.
+    fn flight_ended(&mut self, ended_by: EndedBy) -> Result<()>;
+    /// Called on every pass of the event loop while no flight runs.
+    fn next(&mut self) -> Result<Step>;
+}
+
+/// Settings every flight of a session shares.
+pub struct Shared {
+    pub schedule: Option<Arc<InputSchedule>>,
+    pub motion_udp: Option<String>,
+    pub platform: Option<PathBuf>,
+    pub smoke: bool,
+    pub flight_director: cockpit::FlightDirectorConfig,
+}
+
+/// Plain `wakesim fly`: the scenario, flown again after each reset or next run.
+struct PlainDirector {
+    text: String,
+    scenario: Scenario,
+    record: Option<PathBuf>,
+    ifr: bool,
+    limit: Option<(u64, EndedBy)>,
+    reset_after_ticks: Option<u64>,
+    flights: u32,
+    then: Option<Then>,
+}
+
+impl PlainDirector {
+    fn dir_of(&self, n: u32) -> PathBuf {
+        match &self.record {
+            Some(r) => record_dir(r, n),
+            None => first_free(&default_run_dir("fly"), occupied),
+        }
+    }
+}
+
+impl Director for PlainDirector {
+    fn flight_ended(&mut self, ended_by: EndedBy) -> Result<()> {
+        self.then = Some(then(SessionKind::Plain, ended_by));
+        Ok(())
+    }
+
+    fn next(&mut self) -> Result<Step> {
+        let go = match self.then.take() {
+            None => self.flights == 0,
+            Some(t) => t == Then::Restart,
+        };
+        if !go {
+            return Ok(Step::End);
+        }
+        let n = self.flights + 1;
+        let dir = self.dir_of(n);
+        if occupied(&dir) {
+            bail!(
+                "flight {n}: {} already exists and is not empty: choose another --record",
+                dir.display()
+            );
+        }
+        self.flights = n;
+        let mut extra = Map::new();
+        extra.insert("flight".into(), n.into());
+        Ok(Step::Fly(Box::new(FlightSpec {
+            text: self.text.clone(),
+            scenario: self.scenario.clone(),
+            dir,
+            reset_dir: None,
+            ifr: self.ifr,
+            label: format!("flight {n}"),
+            limit: self.limit,
+            reset_at_tick: if n == 1 { self.reset_after_ticks } else { None },
+            extra,
+            metrics: false,
+        })))
+    }
+}
+
+pub fn fly(args: FlyArgs) -> Result<()> {
+    let mut sc = load_scenario(args.scenario.as_deref())?;
+    if let Some(r) = args.rate_hz {
+        sc.sim.rate_hz = r as f64;
+    }
+    whole_rate_hz(&sc)?;
+    sc.validate()
+        .context("scenario with command-line overrides")?;
+    let size = parse_size(&args.size)?;
+    let schedule = load_schedule(args.inputs.as_deref())?;
+    let input = load_controls(args.controls.as_deref())?;
+    check_seconds("--duration-s", args.duration_s)?;
+    check_seconds("--reset-after-s", args.reset_after_s)?;
+    let (text, sc) = resolve_for_recording(sc)?;
+    Sim::new(sc.clone())?;
+    let rate_hz = sc.sim.rate_hz;
+    if let Some(d) = args.record.as_deref().filter(|d| occupied(d)) {
+        bail!(
+            "{} already exists and is not empty: choose another --record",
+            d.display()
+        );
+    }
+    let director = PlainDirector {
+        text,
+        limit: flight_limit(args.duration_s, schedule.as_deref(), rate_hz, None),
+        reset_after_ticks: args.reset_after_s.map(|s| (s * rate_hz).round() as u64),
+        scenario: sc,
+        record: args.record.clone(),
+        ifr: args.ifr,
+        flights: 0,
+        then: None,
+    };
+    let shared = Shared {
+        schedule,
+        motion_udp: args.motion_udp.clone(),
+        platform: args.platform.clone(),
+        smoke: args.smoke,
+        flight_director: crate::configs::flight_director()?,
+    };
+    let mut session = WindowSession::new(shared, director, input)?;
+    let ui = crate::window::run_window(size, &mut session);
+    let rest = session.finish();
+    ui?;
+    rest
+}
+
+// ---------------------------------------------------------------------------------------------
+// The window session
+
+enum ToInput {
+    Key(String, bool),
+    ReleaseAll,
+    /// A flight starts: controls from its trim, sent to its sim thread.
+    Attach {
+        trim: PilotControls,
+        tx: Sender<InputMsg>,
+    },
+    Detach,
+}
+
+enum InputMsg {
+    Controls(PilotControls),
+    Command(Command),
+}
+
+enum RecMsg {
+    Tick(u64, PilotControls, Box<Sample>),
+    Finish(RunInfo, Box<Map<String, Value>>),
+}
+
+/// A frame for the renderer.
+#[derive(Clone, Copy)]
+struct Frame {
+    sample: Sample,
+    slips: u64,
+    paused: bool,
+}
+
+/// A flight in progress.
+struct Flight {
+    stop: Arc<AtomicBool>,
+    sim: JoinHandle<Result<EndedBy>>,
+    rec: JoinHandle<Result<Summary>>,
+    frames: LiveFrames,
+    pending: PendingDir,
+    reset_dir: Option<PathBuf>,
+    label: String,
+    title: String,
+}
+
+/// The flights of one window, one after the other, as a [`Director`] decides.
+pub struct WindowSession<D: Director> {
+    shared: Shared,
+    director: D,
+    to_input: Sender<ToInput>,
+    input_thread: Option<JoinHandle<()>>,
+    idle_commands: Receiver<Command>,
+    warnings: Arc<Mutex<Vec<String>>>,
+    flight: Option<Flight>,
+    last: Option<cockpit::CockpitState>,
+    message: String,
+    closed: bool,
+    error: Option<anyhow::Error>,
+}
+
+impl<D: Director> WindowSession<D> {
+    pub fn new(shared: Shared, director: D, input: CockpitInput) -> Result<Self> {
+        let (to_input, rx) = unbounded::<ToInput>();
+        let (idle_tx, idle_commands) = unbounded::<Command>();
+        let warnings = Arc::new(Mutex::new(Vec::<String>::new()));
+        // With a scripted inputs file the devices are not read (only the keyboard's commands).
+        let devices = shared.schedule.is_none();
+        let w = warnings.clone();
+        let input_thread = std::thread::Builder::new()
+            .name("input".into())
+            .spawn(move || input_thread(input, devices, rx, idle_tx, w))?;
+        Ok(WindowSession {
+            shared,
+            director,
+            to_input,
+            input_thread: Some(input_thread),
+            idle_commands,
+            warnings,
+            flight: None,
+            last: None,
+            message: "starting".into(),
+            closed: false,
+            error: None,
+        })
+    }
+
+    /// Whether the window was closed (by the pilot, or after an error).
+    pub fn was_closed(&self) -> bool {
+        self.closed
+    }
+
+    fn start(&mut self, spec: FlightSpec) -> Result<Flight> {
+        let rate_hz = whole_rate_hz(&spec.scenario)?;
+        let pending = PendingDir::create(&spec.dir)?;
+        let sim = Sim::new(spec.scenario)?;
+        let mut recorder = Recorder::create(
+            &pending.tmp,
+            &spec.text,
+            sim.scenario.sim.output_every_ticks(),
+        )?;
+        recorder.udp = self
+            .shared
+            .motion_udp
+            .as_deref()
+            .map(crate::motion_cmd::MotionSender::new)
+            .transpose()?;
+        crate::run::attach_hexapod(&mut recorder, &pending.tmp, self.shared.platform.as_deref())?;
+        let view = ViewSetup::new(
+            &sim.scenario,
+            spec.ifr,
+            self.shared.smoke,
+            self.shared.flight_director.clone(),
+        );
+        let title = format!(
+            "wakesim: {}, {} (recording to {})",
+            sim.scenario.name,
+            spec.label,
+            spec.dir.display()
+        );
+        let stop = Arc::new(AtomicBool::new(false));
+        let (ctl_tx, ctl_rx) = unbounded::<InputMsg>();
+        let (frame_tx, frame_rx) = bounded::<Frame>(4);
+        let (rec_tx, rec_rx) = unbounded::<RecMsg>();
+        let dt_s = sim.dt_s();
+        let rec_dir = pending.tmp.clone();
+        let rec = std::thread::Builder::new()
+            .name("recorder".into())
+            .spawn(move || recorder_thread(recorder, &rec_dir, dt_s, rec_rx))?;
+        let _ = self.to_input.send(ToInput::Attach {
+            trim: sim.trim_controls(),
+            tx: ctl_tx,
+        });
+        let plan = SimPlan {
+            schedule: self.shared.schedule.clone(),
+            rate_hz,
+            limit: spec.limit,
+            reset_at_tick: spec.reset_at_tick,
+            extra: spec.extra,
+            metrics: spec.metrics,
+        };
+        let sim_stop = stop.clone();
+        let sim = std::thread::Builder::new()
+            .name("sim".into())
+            .spawn(move || sim_thread(sim, plan, ctl_rx, frame_tx, rec_tx, sim_stop))?;
+        let frames = LiveFrames {
+            rx: frame_rx,
+            view,
+            prev: None,
+            last: None,
+            dt_s: 1.0 / rate_hz as f64,
+            paused: false,
+            rate_hz,
+            label: spec.label.clone(),
+            recording: spec.dir.display().to_string(),
+            motion: if self.shared.motion_udp.is_some() {
+                "motion UDP"
+            } else {
+                "motion off"
+            },
+            tick_rate: (Instant::now(), 0, 0.0),
+            warnings: self.warnings.clone(),
+        };
+        Ok(Flight {
+            stop,
+            sim,
+            rec,
+            frames,
+            pending,
+            reset_dir: spec.reset_dir,
+            label: spec.label,
+            title,
+        })
+    }
+
+    /// Join the flight's threads and move its directory into place.
+    fn end_flight(&mut self) -> Result<Option<EndedBy>> {
+        let Some(f) = self.flight.take() else {
+            return Ok(None);
+        };
+        let _ = self.to_input.send(ToInput::Detach);
+        let sim_r = f
+            .sim
+            .join()
+            .map_err(|_| anyhow!("the simulation thread panicked"))?;
+        let rec_r = f
+            .rec
+            .join()
+            .map_err(|_| anyhow!("the recorder thread panicked"))?;
+        let (ended_by, summary) = match (sim_r, rec_r) {
+            (Ok(e), Ok(s)) => (e, s),
+            (_, Err(e)) | (Err(e), _) => return Err(e.context(f.label)),
+        };
+        let mut pending = f.pending;
+        if ended_by == EndedBy::Reset
+            && let Some(r) = f.reset_dir
+        {
+            pending.target = r;
+        }
+        let dir = pending.commit()?;
+        println!("{} ended by {}:", f.label, ended_by.as_str());
+        print_summary(&summary, &dir);
+        Ok(Some(ended_by))
+    }
+
+    fn pump_inner(&mut self) -> Result<bool> {
+        if self.closed {
+            return Ok(false);
+        }
+        while let Ok(cmd) = self.idle_commands.try_recv() {
+            // Escape between flights (a campaign waiting on the terminal) closes the window.
+            if cmd == Command::Quit && self.flight.is_none() {
+                self.close();
+                return Ok(false);
+            }
+        }
+        if self.flight.as_ref().is_some_and(|f| f.sim.is_finished())
+            && let Some(end) = self.end_flight()?
+        {
+            self.director.flight_ended(end)?;
+        }
+        if self.flight.is_none() {
+            match self.director.next()? {
+                Step::Fly(spec) => {
+                    let f = self.start(*spec)?;
+                    self.flight = Some(f);
+                }
+                Step::Wait(m) => self.message = m,
+                Step::End => return Ok(false),
+            }
+        }
+        Ok(true)
+    }
+
+    /// End whatever still runs (after the window has gone) and report the first error.
+    pub fn finish(&mut self) -> Result<()> {
+        self.close();
+        let (tx, _) = unbounded();
+        // Dropping the last sender ends the input thread.
+        self.to_input = tx;
+        if let Some(t) = self.input_thread.take() {
+            t.join().ok();
+        }
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+impl<D: Director> crate::window::Session for WindowSession<D> {
+    fn current(&mut self) -> cockpit::CockpitState {
+        match self.flight.as_mut() {
+            Some(f) => {
+                let s = f.frames.current();
+                self.last = Some(s.clone());
+                s
+            }
+            None => {
+                let mut s = self.last.clone().unwrap_or_default();
+                s.status_text = self.message.clone();
+                s
+            }
+        }
+    }
+
+    fn key(&mut self, code: String, pressed: bool) {
+        let _ = self.to_input.send(ToInput::Key(code, pressed));
+    }
+
+    fn focus_lost(&mut self) {
+        let _ = self.to_input.send(ToInput::ReleaseAll);
+    }
+
+    fn pump(&mut self) -> Result<bool> {
+        self.pump_inner()
+    }
+
+    fn close(&mut self) {
+        if self.closed {
+            return;
+        }
+        self.closed = true;
+        if let Some(f) = &self.flight {
+            f.stop.store(true, Ordering::Release);
+        }
+        match self.end_flight() {
+            Ok(Some(end)) => {
+                if let Err(e) = self.director.flight_ended(end) {
+                    self.error.get_or_insert(e);
+                }
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.error.get_or_insert(e);
+            }
+        }
+    }
+
+    fn title(&self) -> String {
+        match &self.flight {
+            Some(f) => f.title.clone(),
+            None => format!("wakesim: {}", self.message),
+        }
+    }
+}
+
+/// The renderer's side of a flight: the two latest sim frames, blended by wall time between
+/// ticks.
 struct LiveFrames {
     rx: Receiver<Frame>,
     view: ViewSetup,
     prev: Option<cockpit::CockpitState>,
     last: Option<(cockpit::CockpitState, Instant)>,
-    done: bool,
     dt_s: f64,
     paused: bool,
     rate_hz: u32,
+    label: String,
     recording: String,
     motion: &'static str,
     /// (since, ticks seen, measured tick rate)
     tick_rate: (Instant, u64, f64),
-    warnings: Arc<std::sync::Mutex<Vec<String>>>,
+    warnings: Arc<Mutex<Vec<String>>>,
 }
 
-impl crate::window::FrameView for LiveFrames {
+impl LiveFrames {
     fn current(&mut self) -> cockpit::CockpitState {
-        loop {
-            match self.rx.try_recv() {
-                Ok(f) if f.paused => self.paused = true,
-                Ok(f) => {
-                    self.paused = false;
-                    let status = format!(
-                        "sim {:.0}/{} Hz | slips {} | {} | REC {}",
-                        self.tick_rate.2, self.rate_hz, f.slips, self.motion, self.recording
-                    );
-                    let st = self.view.state(&f.sample, status);
-                    self.prev = self.last.take().map(|l| l.0);
-                    self.last = Some((st, Instant::now()));
-                    self.tick_rate.1 += 1;
-                    let el = self.tick_rate.0.elapsed().as_secs_f64();
-                    if el >= 1.0 {
-                        self.tick_rate = (Instant::now(), 0, self.tick_rate.1 as f64 / el);
-                    }
-                }
-                Err(TryRecvError::Empty) => break,
-                Err(TryRecvError::Disconnected) => {
-                    self.done = true;
-                    break;
-                }
+        while let Ok(f) = self.rx.try_recv() {
+            if f.paused {
+                self.paused = true;
+                continue;
+            }
+            self.paused = false;
+            let status = format!(
+                "{} | sim {:.0}/{} Hz | slips {} | {} | REC {}",
+                self.label, self.tick_rate.2, self.rate_hz, f.slips, self.motion, self.recording
+            );
+            let st = self.view.state(&f.sample, status);
+            self.prev = self.last.take().map(|l| l.0);
+            self.last = Some((st, Instant::now()));
+            self.tick_rate.1 += 1;
+            let el = self.tick_rate.0.elapsed().as_secs_f64();
+            if el >= 1.0 {
+                self.tick_rate = (Instant::now(), 0, self.tick_rate.1 as f64 / el);
             }
         }
         let mut s = match (&self.prev, &self.last) {
             (Some(a), Some((b, at))) => blend(a, b, at.elapsed().as_secs_f64() / self.dt_s),
             (None, Some((b, _))) => b.clone(),
-            _ => cockpit::CockpitState::default(),
+            _ => cockpit::CockpitState {
+                status_text: format!("{} | starting | REC {}", self.label, self.recording),
+                ..Default::default()
+            },
         };
         if self.paused {
             s.status_text = format!("PAUSED (P to resume) | {}", s.status_text);
@@ -303,47 +679,42 @@ impl crate::window::FrameView for LiveFrames {
         }
         s
     }
-
-    fn finished(&self) -> bool {
-        self.done
-    }
 }
 
 fn input_thread(
-    cfg: ControlsConfig,
-    trim: PilotControls,
-    keys: Receiver<(String, bool)>,
-    tx: Sender<InputMsg>,
-    stop: Arc<AtomicBool>,
-    warnings: Arc<std::sync::Mutex<Vec<String>>>,
+    mut input: CockpitInput,
+    devices: bool,
+    rx: Receiver<ToInput>,
+    idle: Sender<Command>,
+    warnings: Arc<Mutex<Vec<String>>>,
 ) {
-    let mut input = match CockpitInput::new(cfg) {
-        Ok(i) => i,
-        Err(e) => {
-            eprintln!("warning: controls config: {e}; keyboard only");
-            return;
-        }
-    };
-    input.reset_to(&trim);
-    let mut joy = JoystickPoller::new();
+    let mut joy = devices.then(JoystickPoller::new);
+    let mut target: Option<Sender<InputMsg>> = None;
     let period = Duration::from_millis(2);
     let mut last = Instant::now();
-    while !stop.load(Ordering::Acquire) {
+    loop {
         loop {
-            match keys.try_recv() {
-                Ok((k, _)) if k == "__release_all__" => input.release_all_keys(),
-                Ok((k, down)) => {
-                    if down {
-                        input.key_down(&k);
-                    } else {
-                        input.key_up(&k);
-                    }
+            match rx.try_recv() {
+                Ok(ToInput::Key(k, true)) => {
+                    input.key_down(&k);
                 }
+                Ok(ToInput::Key(k, false)) => {
+                    input.key_up(&k);
+                }
+                Ok(ToInput::ReleaseAll) => input.release_all_keys(),
+                Ok(ToInput::Attach { trim, tx }) => {
+                    input.reset_to(&trim);
+                    input.drain_commands().for_each(drop);
+                    target = Some(tx);
+                }
+                Ok(ToInput::Detach) => target = None,
                 Err(TryRecvError::Empty) => break,
                 Err(TryRecvError::Disconnected) => return,
             }
         }
-        joy.poll_into(&mut input);
+        if let Some(j) = joy.as_mut() {
+            j.poll_into(&mut input);
+        }
         let now = Instant::now();
         let c = input.update((now - last).as_secs_f64());
         last = now;
@@ -354,89 +725,103 @@ fn input_thread(
             }
         }
         let cmds: Vec<Command> = input.drain_commands().collect();
-        for cmd in cmds {
-            if tx.send(InputMsg::Command(cmd)).is_err() {
-                return;
+        match &target {
+            Some(tx) => {
+                let sent = cmds
+                    .into_iter()
+                    .all(|cmd| tx.send(InputMsg::Command(cmd)).is_ok())
+                    && tx.send(InputMsg::Controls(c)).is_ok();
+                if !sent {
+                    // The flight has ended; the session attaches the next one.
+                    target = None;
+                }
             }
-        }
-        if tx.send(InputMsg::Controls(c)).is_err() {
-            return;
+            None => {
+                for cmd in cmds {
+                    let _ = idle.send(cmd);
+                }
+            }
         }
         std::thread::sleep(period);
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What the sim thread needs besides the model.
+struct SimPlan {
+    schedule: Option<Arc<InputSchedule>>,
+    rate_hz: u32,
+    limit: Option<(u64, EndedBy)>,
+    reset_at_tick: Option<u64>,
+    extra: Map<String, Value>,
+    metrics: bool,
+}
+
 fn sim_thread(
     mut sim: Sim,
-    schedule: Option<InputSchedule>,
-    rate_hz: u32,
-    max_ticks: Option<u64>,
+    plan: SimPlan,
     ctl_rx: Receiver<InputMsg>,
     frame_tx: Sender<Frame>,
     rec_tx: Sender<RecMsg>,
     stop: Arc<AtomicBool>,
-) -> Result<()> {
+) -> Result<EndedBy> {
     let clock = RealClock::new();
-    let max_catchup = 4u32;
     let mut pacer = Pacer::new(
         PacerConfig {
-            rate_hz,
-            max_catchup_steps: max_catchup,
+            rate_hz: plan.rate_hz,
+            max_catchup_steps: 4,
         },
         clock.now(),
     )?;
     let trim = sim.trim_controls();
-    let mut player = schedule.as_ref().map(|s| s.player(sim.dt_s()));
+    let mut player = plan.schedule.as_ref().map(|s| s.player(sim.dt_s()));
     let mut controls = trim;
     let mut paused = false;
     let mut error: Option<anyhow::Error> = None;
-    // Slips as the status line shows them: a wake-up that found more steps due than the pacer
-    // may catch up (the pacer re-bases then; its exact count goes to summary.json).
-    let mut slips = 0u64;
-    let mut last_wake: Option<Duration> = None;
-    let dt = Duration::from_secs_f64(1.0 / rate_hz as f64);
-    run_fixed_rate(&clock, &mut pacer, &stop, |wake| {
-        if let Some(prev) = last_wake
-            && !wake.paused
-            && wake.steps >= max_catchup
-            && wake.now.saturating_sub(prev) > dt * (max_catchup + 1)
-        {
-            slips += 1;
-        }
-        last_wake = Some(wake.now);
+    let mut ended: Option<EndedBy> = None;
+    let outcome = run_fixed_rate(&clock, &mut pacer, &stop, |wake| {
         let mut ctl = LoopControl::Continue;
-        loop {
-            match ctl_rx.try_recv() {
-                Ok(InputMsg::Controls(c)) => controls = c,
-                Ok(InputMsg::Command(Command::Pause)) => {
+        while let Ok(msg) = ctl_rx.try_recv() {
+            let end = match msg {
+                InputMsg::Controls(c) => {
+                    controls = c;
+                    None
+                }
+                InputMsg::Command(Command::Pause) => {
                     paused = !paused;
                     ctl = if paused {
                         LoopControl::Pause
                     } else {
                         LoopControl::Resume
                     };
+                    None
                 }
-                Ok(InputMsg::Command(Command::Quit)) => return LoopControl::Stop,
-                Ok(InputMsg::Command(Command::Reset | Command::NextRun)) => {
-                    // A recording must replay tick for tick, so a reset ends this flight; the
-                    // next one starts with a new `wakesim fly` (or the next campaign run).
-                    return LoopControl::Stop;
-                }
-                Err(_) => break,
+                InputMsg::Command(Command::Quit) => Some(EndedBy::Quit),
+                InputMsg::Command(Command::Reset) => Some(EndedBy::Reset),
+                InputMsg::Command(Command::NextRun) => Some(EndedBy::NextRun),
+            };
+            if end.is_some() {
+                ended = end;
+                return LoopControl::Stop;
             }
         }
         if wake.paused || paused {
             let _ = frame_tx.try_send(Frame {
                 sample: Sample::default(),
-                slips: 0,
+                slips: wake.slips,
                 paused: true,
             });
             return ctl;
         }
         for _ in 0..wake.steps {
             let tick = sim.tick();
-            if max_ticks.is_some_and(|m| tick >= m) {
+            if let Some((m, why)) = plan.limit
+                && tick >= m
+            {
+                ended = Some(why);
+                return LoopControl::Stop;
+            }
+            if plan.reset_at_tick.is_some_and(|r| tick >= r) {
+                ended = Some(EndedBy::Reset);
                 return LoopControl::Stop;
             }
             let c = match &mut player {
@@ -448,32 +833,43 @@ fn sim_thread(
                 .send(RecMsg::Tick(tick, c, Box::new(sample)))
                 .is_err()
             {
-                error = Some(anyhow::anyhow!("the recorder stopped"));
+                error = Some(anyhow!("the recorder stopped"));
                 return LoopControl::Stop;
             }
             // Latest wins: a full queue means the renderer is behind; drop this frame.
             let _ = frame_tx.try_send(Frame {
                 sample,
-                slips,
+                slips: wake.slips,
                 paused: false,
             });
             if sim.aircraft.is_crashed() {
+                ended = Some(EndedBy::Crash);
                 return LoopControl::Stop;
             }
         }
         ctl
     });
-    let mut extra = serde_json::Map::new();
+    let ended_by = match (ended, outcome) {
+        (Some(e), _) => e,
+        (None, RunOutcome::StopFlag | RunOutcome::Stopped) => EndedBy::WindowClosed,
+    };
+    let mut extra = plan.extra;
     extra.insert("mode".into(), "piloted".into());
+    extra.insert("ended_by".into(), ended_by.as_str().into());
     extra.insert("pacing".into(), serde_json::to_value(pacer.summary())?);
+    if plan.metrics {
+        extra.insert(
+            "encounter_metrics".into(),
+            serde_json::to_value(sim.metrics)?,
+        );
+    }
+    if let Some(e) = error {
+        return Err(e);
+    }
     rec_tx
         .send(RecMsg::Finish(RunInfo::of(&sim), Box::new(extra)))
-        .map_err(|_| anyhow::anyhow!("the recorder stopped before the end of the run"))?;
-    stop.store(true, Ordering::Release);
-    match error {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
+        .map_err(|_| anyhow!("the recorder stopped before the end of the run"))?;
+    Ok(ended_by)
 }
 
 fn recorder_thread(
@@ -481,7 +877,7 @@ fn recorder_thread(
     dir: &Path,
     dt_s: f64,
     rx: Receiver<RecMsg>,
-) -> Result<sim::summary::Summary> {
+) -> Result<Summary> {
     let mut since_flush = 0u32;
     for msg in rx {
         match msg {
@@ -497,4 +893,107 @@ fn recorder_thread(
         }
     }
     bail!("the simulation ended without finishing the recording")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flight_ends_at_its_duration_else_its_inputs_else_the_fallback() {
+        let s = InputSchedule::parse("t_s,wheel\n0,0\n2.0,0.1\n", "x.csv").unwrap();
+        assert_eq!(
+            flight_limit(Some(3.0), Some(&s), 200.0, Some(240.0)),
+            Some((600, EndedBy::Duration))
+        );
+        assert_eq!(
+            flight_limit(None, Some(&s), 200.0, Some(240.0)),
+            Some((401, EndedBy::InputsEnd))
+        );
+        assert_eq!(
+            flight_limit(None, None, 200.0, Some(240.0)),
+            Some((48_000, EndedBy::Duration))
+        );
+        assert_eq!(flight_limit(None, None, 200.0, None), None);
+    }
+
+    fn director(record: &str, reset_after: Option<u64>) -> PlainDirector {
+        let sc = load_scenario(None).unwrap();
+        let (text, scenario) = resolve_for_recording(sc).unwrap();
+        PlainDirector {
+            text,
+            scenario,
+            record: Some(PathBuf::from(record)),
+            ifr: false,
+            limit: None,
+            reset_after_ticks: reset_after,
+            flights: 0,
+            then: None,
+        }
+    }
+
+    fn fly_spec(step: Step) -> FlightSpec {
+        match step {
+            Step::Fly(s) => *s,
+            Step::Wait(m) => panic!("waits: {m}"),
+            Step::End => panic!("ends"),
+        }
+    }
+
+    #[test]
+    fn plain_session_flies_again_after_reset_and_next_run_into_numbered_dirs() {
+        let base = tempfile_dir();
+        let rec = base.join("rec");
+        let mut d = director(rec.to_str().unwrap(), Some(200));
+        let s1 = fly_spec(d.next().unwrap());
+        assert_eq!(
+            (s1.dir.clone(), s1.label.as_str()),
+            (rec.clone(), "flight 1")
+        );
+        assert_eq!(
+            s1.reset_at_tick,
+            Some(200),
+            "the scripted reset is the first flight's"
+        );
+        d.flight_ended(EndedBy::Reset).unwrap();
+        let s2 = fly_spec(d.next().unwrap());
+        assert_eq!(s2.dir, base.join("rec-2"));
+        assert_eq!(s2.label, "flight 2");
+        assert_eq!(s2.reset_at_tick, None);
+        assert_eq!(
+            s2.text, s1.text,
+            "the same scenario from the same trimmed state"
+        );
+        d.flight_ended(EndedBy::NextRun).unwrap();
+        let s3 = fly_spec(d.next().unwrap());
+        assert_eq!(s3.dir, base.join("rec-3"));
+        d.flight_ended(EndedBy::Quit).unwrap();
+        assert!(matches!(d.next().unwrap(), Step::End));
+    }
+
+    #[test]
+    fn plain_session_refuses_a_numbered_dir_that_is_taken() {
+        let base = tempfile_dir();
+        std::fs::create_dir_all(base.join("rec-2")).unwrap();
+        std::fs::write(base.join("rec-2/x"), "x").unwrap();
+        let mut d = director(base.join("rec").to_str().unwrap(), None);
+        fly_spec(d.next().unwrap());
+        d.flight_ended(EndedBy::Reset).unwrap();
+        let e = d.next().err().expect("rec-2 is taken").to_string();
+        assert!(e.contains("rec-2") && e.contains("--record"), "{e}");
+    }
+
+    /// A fresh empty directory under the system temp dir (no tempfile dependency here).
+    fn tempfile_dir() -> PathBuf {
+        use std::sync::atomic::AtomicU32;
+        static N: AtomicU32 = AtomicU32::new(0);
+        let p = std::env::temp_dir().join(format!(
+            "wakesim-fly-test-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::SeqCst)
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        p
+    }
 }

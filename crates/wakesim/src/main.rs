@@ -4,6 +4,7 @@
 mod campaign_cmd;
 mod configs;
 mod controls_cmd;
+mod flights;
 mod fly;
 mod motion_cmd;
 mod outdir;
@@ -53,6 +54,8 @@ enum Command {
     /// Fly a scenario headless, as fast as the machine goes, and write a run directory.
     Run(run::RunArgs),
     /// Fly the simulator in real time: the cockpit window, joystick or keyboard, recording.
+    /// Reset (R) or next run (N) flies the scenario again in the same window, into a new run
+    /// directory; Escape quits.
     #[command(after_help = keys_help())]
     Fly(fly::FlyArgs),
     /// Render the cockpit of a recorded run at a moment (or every S seconds) to PNG, headless.

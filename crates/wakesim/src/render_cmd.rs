@@ -125,7 +125,12 @@ pub fn render(args: RenderArgs) -> Result<()> {
     let sc = Scenario::from_toml(&read_text(&sc_path)?, &sc_path.display().to_string())?;
     let ts_path = args.run_dir.join("timeseries.csv");
     let ts = Timeseries::parse(&read_text(&ts_path)?, &ts_path.display().to_string())?;
-    let view = ViewSetup::new(&sc, args.ifr, args.smoke);
+    let view = ViewSetup::new(
+        &sc,
+        args.ifr,
+        args.smoke,
+        crate::configs::flight_director()?,
+    );
     let cfg = RenderConfig::default().with_size(w, h);
     let mut renderer = HeadlessRenderer::new(&cfg)?;
     let status = |t: f64| format!("replay of {} at {t:.2} s", args.run_dir.display());

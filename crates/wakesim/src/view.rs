@@ -2,7 +2,9 @@
 //! cockpit (from the sim thread's samples) and `wakesim render` (from a recorded
 //! `timeseries.csv`), so a rendered frame is exactly what the pilot saw at that moment.
 
-use cockpit::{CockpitState, GearPosition, Runway, VortexCore};
+use cockpit::{
+    CockpitState, FdInputs, FlightDirectorConfig, GearPosition, Runway, VortexCore, flight_director,
+};
 use glam::{DQuat, DVec3, EulerRot};
 use sim::Scenario;
 use sim::record::{COLUMNS, Sample};
@@ -26,10 +28,18 @@ pub struct ViewSetup {
     pub aileron_trim_limit_rad: f64,
     pub ifr: bool,
     pub smoke: bool,
+    /// The glide path's angle, deg, and the ADI's flight director (command bars).
+    pub glideslope_deg: f64,
+    pub flight_director: FlightDirectorConfig,
 }
 
 impl ViewSetup {
-    pub fn new(sc: &Scenario, ifr: bool, smoke: bool) -> ViewSetup {
+    pub fn new(
+        sc: &Scenario,
+        ifr: bool,
+        smoke: bool,
+        flight_director: FlightDirectorConfig,
+    ) -> ViewSetup {
         let (eye, trim_lim) = match &sc.aircraft_data {
             Some(a) => (
                 DVec3::new(
@@ -54,6 +64,8 @@ impl ViewSetup {
             aileron_trim_limit_rad: trim_lim.max(1e-9),
             ifr,
             smoke,
+            glideslope_deg: r.glideslope_deg,
+            flight_director,
         }
     }
 
@@ -89,6 +101,22 @@ impl ViewSetup {
             .unwrap_or(self.runway_elevation_m + g("h_m"));
         let vs_mps = c.get("vs_ind_mps").unwrap_or(-g("vd_mps"));
         let _ = p;
+        // The flight director flies inertial vertical speed and ground track, as FD computers
+        // do, not the lagging IVSI.
+        let (vn, ve) = (g("vn_mps"), g("ve_mps"));
+        let fd = flight_director(
+            &self.flight_director,
+            &FdInputs {
+                gs_dev_dots: g("gs_dev_dots"),
+                loc_dev_dots: g("loc_dev_dots"),
+                track_error_rad: ve.atan2(vn) - self.runway.heading_rad,
+                vertical_speed_mps: -g("vd_mps"),
+                ground_speed_mps: vn.hypot(ve),
+                glideslope_deg: self.glideslope_deg,
+                bank_rad: phi,
+                pitch_rad: theta,
+            },
+        );
         CockpitState {
             sim_time_s: g("t_s"),
             eye_ned_m: cg + q * self.eye_body_m,
@@ -118,6 +146,7 @@ impl ViewSetup {
             } else {
                 GearPosition::Transit
             },
+            flight_director: fd,
             ifr: self.ifr,
             vortex_cores,
             smoke: self.smoke,
@@ -134,4 +163,71 @@ pub fn blend(a: &CockpitState, b: &CockpitState, t: f64) -> CockpitState {
     s.ned_from_body = a.ned_from_body.slerp(b.ned_from_body, t);
     s.sim_time_s = a.sim_time_s + (b.sim_time_s - a.sim_time_s) * t;
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    impl Columns for HashMap<&str, f64> {
+        fn get(&self, name: &str) -> Option<f64> {
+            HashMap::get(self, name).copied()
+        }
+    }
+
+    fn setup() -> (ViewSetup, sim::Sim) {
+        let sc = crate::configs::load_scenario(None).unwrap();
+        let view = ViewSetup::new(
+            &sc,
+            false,
+            false,
+            crate::configs::flight_director().unwrap(),
+        );
+        (view, sim::Sim::new(sc).unwrap())
+    }
+
+    #[test]
+    fn trimmed_on_the_beams_the_flight_director_bars_are_centred() {
+        let (view, mut sim) = setup();
+        let trim = sim.trim_controls();
+        let s = sim.step(&trim);
+        let fd = view.state(&s, String::new()).flight_director;
+        let (p, b) = (fd.pitch_rad.unwrap(), fd.bank_rad.unwrap());
+        assert!(
+            p.to_degrees().abs() < 0.2,
+            "pitch bar {} deg",
+            p.to_degrees()
+        );
+        assert!(
+            b.to_degrees().abs() < 0.2,
+            "bank bar {} deg",
+            b.to_degrees()
+        );
+    }
+
+    #[test]
+    fn flight_director_reads_the_tick_and_hides_beyond_full_scale() {
+        let (view, _) = setup();
+        let hdg = view.runway.heading_rad;
+        let mut c: HashMap<&str, f64> = [
+            ("gs_dev_dots", 1.0),
+            ("loc_dev_dots", -1.0),
+            ("vn_mps", 62.0 * hdg.cos()),
+            ("ve_mps", 62.0 * hdg.sin()),
+            ("vd_mps", 62.0 * 3f64.to_radians().tan()),
+            ("psi_rad", hdg),
+        ]
+        .into_iter()
+        .collect();
+        let fd = view.state(&c, String::new()).flight_director;
+        assert!(fd.pitch_rad.unwrap() < 0.0, "above the path: fly down");
+        assert!(fd.bank_rad.unwrap() > 0.0, "left of course: fly right");
+        c.insert("gs_dev_dots", 2.5);
+        c.insert("loc_dev_dots", -3.0);
+        assert_eq!(
+            view.state(&c, String::new()).flight_director,
+            cockpit::FdBars::default()
+        );
+    }
 }

@@ -1,10 +1,12 @@
-//! The cockpit window: winit's event loop on the main thread, drawing the latest sim frame.
+//! The cockpit window: winit's event loop on the main thread, drawing what a [`Session`] shows.
+//!
+//! winit allows one event loop per process, so the window outlives the flights: a session (plain
+//! `wakesim fly`, or a campaign) starts and ends flights from inside the loop ([`Session::pump`])
+//! while the window keeps drawing and stays responsive between them.
 
 use anyhow::{Result, anyhow};
 use cockpit::{CockpitState, RenderConfig, SurfaceRenderer};
-use crossbeam_channel::Sender;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, KeyEvent, WindowEvent};
@@ -12,19 +14,26 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
-/// Where the window gets what to draw.
-pub trait FrameView {
+/// What the window shows and where its keys go, for a whole sequence of flights.
+pub trait Session {
     /// The state to draw now.
     fn current(&mut self) -> CockpitState;
-    /// True once the flight has ended.
-    fn finished(&self) -> bool;
+    /// A key went down or up (winit `KeyCode` name).
+    fn key(&mut self, code: String, pressed: bool);
+    /// The window lost the focus: keys released meanwhile never arrive.
+    fn focus_lost(&mut self);
+    /// Move the session on; called on every pass of the event loop. `Ok(false)`: it is over.
+    fn pump(&mut self) -> Result<bool>;
+    /// The window is closing: end the running flight (its recording is completed) and the
+    /// session.
+    fn close(&mut self);
+    /// The window title now (it names the flight and where it records).
+    fn title(&self) -> String;
 }
 
-struct App<F: FrameView> {
+struct App<'s, S: Session> {
     size: (u32, u32),
-    frames: F,
-    keys: Sender<(String, bool)>,
-    stop: Arc<AtomicBool>,
+    session: &'s mut S,
     title: String,
     window: Option<Arc<Window>>,
     renderer: Option<SurfaceRenderer>,
@@ -34,17 +43,15 @@ struct App<F: FrameView> {
     fps: f64,
 }
 
-impl<F: FrameView> App<F> {
-    fn draw(&mut self) {
+impl<S: Session> App<'_, S> {
+    fn draw(&mut self) -> Result<()> {
         let Some(r) = self.renderer.as_mut() else {
-            return;
+            return Ok(());
         };
-        let mut state: CockpitState = self.frames.current();
+        let mut state: CockpitState = self.session.current();
         state.status_text = format!("{} | {:.0} fps", state.status_text, self.fps);
-        if let Err(e) = r.render(&state) {
-            self.error = Some(anyhow!("rendering failed: {e}"));
-            self.stop.store(true, Ordering::Release);
-        }
+        r.render(&state)
+            .map_err(|e| anyhow!("rendering failed: {e}"))?;
         self.fps_count += 1;
         let el = self.fps_since.elapsed().as_secs_f64();
         if el >= 1.0 {
@@ -52,10 +59,19 @@ impl<F: FrameView> App<F> {
             self.fps_count = 0;
             self.fps_since = Instant::now();
         }
+        Ok(())
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+        self.session.close();
+        event_loop.exit();
     }
 }
 
-impl<F: FrameView> ApplicationHandler for App<F> {
+impl<S: Session> ApplicationHandler for App<'_, S> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.window.is_some() {
             return;
@@ -66,8 +82,7 @@ impl<F: FrameView> ApplicationHandler for App<F> {
         let window = match event_loop.create_window(attrs) {
             Ok(w) => Arc::new(w),
             Err(e) => {
-                self.error = Some(anyhow!("cannot open the cockpit window: {e}"));
-                event_loop.exit();
+                self.fail(event_loop, anyhow!("cannot open the cockpit window: {e}"));
                 return;
             }
         };
@@ -76,8 +91,7 @@ impl<F: FrameView> ApplicationHandler for App<F> {
         match SurfaceRenderer::new(window.clone(), &cfg) {
             Ok(r) => self.renderer = Some(r),
             Err(e) => {
-                self.error = Some(anyhow!("{e}"));
-                event_loop.exit();
+                self.fail(event_loop, anyhow!("{e}"));
                 return;
             }
         }
@@ -88,7 +102,7 @@ impl<F: FrameView> ApplicationHandler for App<F> {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         match event {
             WindowEvent::CloseRequested => {
-                self.stop.store(true, Ordering::Release);
+                self.session.close();
                 event_loop.exit();
             }
             WindowEvent::Resized(size) => {
@@ -106,16 +120,15 @@ impl<F: FrameView> ApplicationHandler for App<F> {
                     },
                 ..
             } if !repeat => {
-                let _ = self
-                    .keys
-                    .send((format!("{code:?}"), state == ElementState::Pressed));
+                self.session
+                    .key(format!("{code:?}"), state == ElementState::Pressed);
             }
-            WindowEvent::Focused(false) => {
-                // Keys released while the window is not focused never arrive: release them all.
-                let _ = self.keys.send(("__release_all__".into(), false));
-            }
+            WindowEvent::Focused(false) => self.session.focus_lost(),
             WindowEvent::RedrawRequested => {
-                self.draw();
+                if let Err(e) = self.draw() {
+                    self.fail(event_loop, e);
+                    return;
+                }
                 if let Some(w) = &self.window {
                     w.request_redraw();
                 }
@@ -125,29 +138,32 @@ impl<F: FrameView> ApplicationHandler for App<F> {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        if self.stop.load(Ordering::Acquire) || self.frames.finished() {
-            event_loop.exit();
+        match self.session.pump() {
+            Ok(true) => {
+                let t = self.session.title();
+                if t != self.title {
+                    if let Some(w) = &self.window {
+                        w.set_title(&t);
+                    }
+                    self.title = t;
+                }
+            }
+            Ok(false) => event_loop.exit(),
+            Err(e) => self.fail(event_loop, e),
         }
     }
 }
 
-/// Open the window and run until the flight ends or the window closes.
-pub fn run_window<F: FrameView>(
-    size: (u32, u32),
-    frames: F,
-    keys: Sender<(String, bool)>,
-    stop: Arc<AtomicBool>,
-    title: String,
-) -> Result<()> {
+/// Open the window and run until the session ends or the window closes.
+pub fn run_window<S: Session>(size: (u32, u32), session: &mut S) -> Result<()> {
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow!("cannot open a window ({e}): no display? Run headless with `wakesim run`, or set DISPLAY (e.g. under Xvfb)")
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
+    let title = session.title();
     let mut app = App {
         size,
-        frames,
-        keys,
-        stop,
+        session,
         title,
         window: None,
         renderer: None,
