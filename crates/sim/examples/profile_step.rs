@@ -22,6 +22,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(4000);
     let which = std::env::args().nth(2).unwrap_or_else(|| "calm".into());
+    if which == "freeze" {
+        freeze_tick_cost();
+        return;
+    }
     let (mut sim, saved) = if which == "calm" {
         let sim = Sim::new(resolved(include_str!(
             "../../../config/scenarios/approach.toml"
@@ -62,5 +66,36 @@ fn main() {
     println!(
         "{which}: {n} steps, {:.2} us/step (checksum {h:.3})",
         el / n as f64 * 1e6
+    );
+}
+
+/// The wall time of the freeze tick (where the predicted-path aim flies its predictions) against
+/// the median tick, over the Table V scenario with the controls held.
+fn freeze_tick_cost() {
+    let mut sim = Sim::new(resolved(include_str!(
+        "../../../config/scenarios/table5-g1500-r15-300ft.toml"
+    )))
+    .unwrap();
+    let trim = sim.trim_controls();
+    let mut times = Vec::new();
+    let mut freeze = None;
+    for _ in 0..sim.duration_ticks() {
+        let tick = sim.tick();
+        let t0 = std::time::Instant::now();
+        sim.step(&trim);
+        let dt = t0.elapsed().as_secs_f64();
+        if sim.encounter.freeze_tick() == Some(tick) {
+            freeze = Some(dt);
+        } else {
+            times.push(dt);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "freeze tick {:.2} ms ({:?}); other ticks median {:.2} us, max {:.2} ms",
+        freeze.unwrap_or(f64::NAN) * 1e3,
+        sim.aim,
+        times[times.len() / 2] * 1e6,
+        times[times.len() - 1] * 1e3
     );
 }
