@@ -396,7 +396,9 @@ impl VortexPair {
     /// This is the strip model's hot path: the cross-plane coordinates of each point are
     /// `(origin - centre) . e + p_body . (ned_from_body^T e)`, so no NED position and no rotation
     /// of the result are needed, and the core model is dispatched once per call instead of once
-    /// per point. Equal to `wind_ned_mps` of the same points rotated to body axes, to
+    /// per point. The body keeps its branches: in a crossing most points are far enough from a
+    /// core to skip the exponential (a branch-free, vectorized body that computes it everywhere
+    /// made the 12,000-run sweep 27 % slower). Equal to `wind_ned_mps` of the same points rotated to body axes, to
     /// rounding. Entries of the outputs beyond the shortest input are set to zero.
     pub fn wind_rigid_mps(
         &self,
