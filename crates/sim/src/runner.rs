@@ -84,7 +84,7 @@ pub struct AimReport {
     /// The same for the placement that was kept, m; None when the last correction was not
     /// checked by a further prediction (`freeze_aim_max_predictions` reached).
     pub predicted_miss_m: Option<f64>,
-    /// Length of the shift applied to the frozen pair, across its axis, m.
+    /// Length of the correction the frozen pair drifts across its axis, m.
     pub shift_m: f64,
     /// Ticks simulated by the predictions together (their cost is that many steps).
     pub predicted_ticks: u64,
@@ -382,7 +382,8 @@ impl Sim {
 impl Sim {
     /// The freeze-tick correction of `wake::FreezeAim::PredictedPath`: fly the aircraft ahead
     /// with `controls` held, find where its path passes the target line (the chosen core's axis
-    /// through the target point), shift the frozen pair across its axis by that miss, and repeat
+    /// through the target point), move the frozen pair across its axis by that miss (it drifts
+    /// there over the time to go: `EncounterState::correct_aim`), and repeat
     /// until the predicted miss is under `freeze_aim_tolerance_m` or
     /// `freeze_aim_max_predictions` predictions have been flown. Each prediction is an exact replica
     /// of the coming ticks (same integrator, wake, Table IV inputs and Dryden gust stream), so a
@@ -403,8 +404,13 @@ impl Sim {
             predicted_ticks: 0,
         };
         let mut total = DVec3::ZERO;
-        // (miss, placement) of the last prediction.
-        let mut last: Option<(f64, DVec3)> = None;
+        // (miss vector, placement) of the last prediction.
+        let mut last: Option<(DVec3, DVec3)> = None;
+        // Broyden's estimate of how the miss falls as the placement moves: miss(s) ~ m - J (s - s0).
+        // J starts at the identity (the wake does not push: moving the pair by the miss removes
+        // it) and learns the wake's push from each prediction, so the iteration converges in
+        // fewer predictions than the plain fixed point.
+        let mut jac = glam::DMat3::IDENTITY;
         for k in 0..max_predictions {
             let Some((miss, ticks)) = self.predict_pass(controls) else {
                 break;
@@ -415,20 +421,42 @@ impl Sim {
             if k == 0 {
                 report.uncorrected_miss_m = d;
             }
-            if let Some((prev_d, prev_total)) = last
-                && d >= prev_d
-            {
-                // The last shift did not help (the wake's push outgrew it): back to the
-                // placement before it, whose predicted miss was smaller.
-                if self.encounter.correct_aim(prev_total - total).is_ok() {
-                    total = prev_total;
-                    report.predicted_miss_m = Some(prev_d);
+            if let Some((prev_miss, prev_total)) = last {
+                if d >= prev_miss.length() {
+                    // The last correction did not help (the wake's push outgrew it): back to
+                    // the placement before it, whose predicted miss was smaller.
+                    if self.encounter.correct_aim(prev_total - total).is_ok() {
+                        total = prev_total;
+                        report.predicted_miss_m = Some(prev_miss.length());
+                    }
+                    break;
                 }
+                let ds = total - prev_total;
+                let dm = prev_miss - miss;
+                let n2 = ds.length_squared();
+                if n2 > 0.0 {
+                    let r = dm - jac * ds;
+                    jac += glam::DMat3::from_cols(r * ds.x, r * ds.y, r * ds.z) * (1.0 / n2);
+                }
+            }
+            last = Some((miss, total));
+            report.predicted_miss_m = Some(d);
+            if d < tolerance_m {
                 break;
             }
-            last = Some((d, total));
-            report.predicted_miss_m = Some(d);
-            if d < tolerance_m || self.encounter.correct_aim(miss).is_err() {
+            // Newton step with the estimate; the plain miss if the estimate is degenerate.
+            let det = jac.determinant();
+            let step = if det.is_finite() && det.abs() > 1e-3 {
+                jac.inverse() * miss
+            } else {
+                miss
+            };
+            let step = if step.is_finite() && step.length() < 4.0 * d + 1.0 {
+                step
+            } else {
+                miss
+            };
+            if self.encounter.correct_aim(step).is_err() {
                 break;
             }
             total = self.encounter.aim_correction_ned_m();

@@ -177,10 +177,9 @@ fn table5_encounter_excites_all_axes_roll_dominant() {
     );
     assert!(roll > 0.5, "roll acceleration {roll}");
     assert!(pitch > 0.05 && yaw > 0.05, "pitch {pitch}, yaw {yaw}");
-    // Roll dominant: the largest angular acceleration and the largest attitude upset. Crossing
-    // the core's centre at 15 deg, the fuselage and tail stations ahead of and behind the c.g.
-    // see the core on opposite sides, a pitching couple that peaks the pitch rate above the roll
-    // rate for a moment (docs/wake.md); the bank still grows largest.
+    // Roll dominant: by far the largest angular acceleration, and the largest attitude upset.
+    // (Crossing the core's centre at 15 deg, the fuselage and tail stations ahead of and behind
+    // the c.g. see the core on opposite sides: a brief pitching couple, docs/wake.md.)
     // Over the encounter itself: from the first wake load to 3 s later (afterwards the held
     // controls let the upset aircraft wander).
     let t0 = sim.metrics.first_wake_t_s.unwrap();
@@ -205,8 +204,8 @@ fn table5_encounter_excites_all_axes_roll_dominant() {
     let heading = dev(&|s| s.out.psi_rad);
     println!("attitude excursions: bank {bank:.1}, pitch {pitch_att:.1}, heading {heading:.1} deg");
     assert!(
-        roll > pitch && roll > yaw,
-        "roll acceleration not the largest"
+        roll > 2.0 * pitch && roll > 2.0 * yaw,
+        "roll acceleration not dominant"
     );
     assert!(
         bank > pitch_att && bank > 2.0 * heading,

@@ -127,8 +127,9 @@ pub struct EncounterConfig {
     /// How the pair is placed on the freeze tick (default `predicted_path`).
     #[serde(default)]
     pub freeze_aim: FreezeAim,
-    /// `predicted_path`: a predicted miss below this ends the correction, m (default 0.02 m;
-    /// each further correction costs one more prediction of about 2 s of flight).
+    /// `predicted_path`: a predicted miss below this ends the correction, m (default 0.1 m,
+    /// about twice what the per-tick sampling resolves; each further correction costs one more
+    /// prediction of about 2 s of flight).
     #[serde(default = "default_freeze_aim_tolerance_m")]
     pub freeze_aim_tolerance_m: f64,
     /// `predicted_path`: at most this many predictions (default 5). Each one but the last is
@@ -146,7 +147,7 @@ fn default_freeze_aim_max_predictions() -> u32 {
 }
 
 /// Default of `freeze_aim_tolerance_m`, m.
-pub const DEFAULT_FREEZE_AIM_TOLERANCE_M: f64 = 0.02;
+pub const DEFAULT_FREEZE_AIM_TOLERANCE_M: f64 = 0.1;
 
 fn default_freeze_aim_tolerance_m() -> f64 {
     DEFAULT_FREEZE_AIM_TOLERANCE_M
@@ -600,6 +601,10 @@ pub struct EncounterState {
     freeze_velocity_ned_mps: Option<DVec3>,
     predicted_shift_ned_m: DVec3,
     aim_correction_ned_m: DVec3,
+    /// How much of `aim_correction_ned_m` the pair has drifted so far.
+    aim_drifted_ned_m: DVec3,
+    /// Drift of the aim correction: from the freeze time over this many seconds.
+    aim_drift_s: f64,
     target_ned_m: Option<DVec3>,
     time_to_go_s: Option<f64>,
     distance_to_go_m: Option<f64>,
@@ -621,6 +626,8 @@ impl EncounterState {
             freeze_velocity_ned_mps: None,
             predicted_shift_ned_m: DVec3::ZERO,
             aim_correction_ned_m: DVec3::ZERO,
+            aim_drifted_ned_m: DVec3::ZERO,
+            aim_drift_s: 0.0,
             target_ned_m: None,
             time_to_go_s: None,
             distance_to_go_m: None,
@@ -730,6 +737,18 @@ impl EncounterState {
             // Only the frozen pair evolves: before the freeze it is a virtual wake held at its
             // configured state (age, spacing, strength), so those describe the wake as met.
             pair.step(dt)?;
+            // The aim correction's drift (see `correct_aim`).
+            if self.aim_correction_ned_m != DVec3::ZERO {
+                let since = t_s - self.freeze_time_s.unwrap_or(t_s);
+                let share = if self.aim_drift_s > 0.0 {
+                    (since / self.aim_drift_s).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                let want = self.aim_correction_ned_m * share;
+                pair.translate(want - self.aim_drifted_ned_m);
+                self.aim_drifted_ned_m = want;
+            }
             if let Some(target) = self.target_ned_m
                 && speed > 0.0
             {
@@ -839,12 +858,16 @@ impl EncounterState {
     /// Move the frozen pair (and its target point) by `shift_ned_m` across its axis: the
     /// caller's correction of the aim from a predicted path (see `FreezeAim`). The component
     /// along the axis is dropped, so the encounter's entry angles and timing are unchanged.
-    /// Only on the freeze tick, before the pair has evolved: later the pilot is already reacting
-    /// to the wake where it was.
+    ///
+    /// The pair does not jump: from the freeze it drifts across its axis at a constant velocity
+    /// and covers the shift over the time to go at the freeze (as a crosswind drifts a real
+    /// wake), so the field the aircraft may already feel (at +-15 deg it is inside the other
+    /// core's reach at the freeze) changes smoothly. Calls add up; only on the freeze tick,
+    /// before the pair has evolved.
     pub fn correct_aim(&mut self, shift_ned_m: DVec3) -> Result<(), WakeError> {
         check_finite_vec("shift_ned_m", shift_ned_m)?;
         let on_freeze_tick = self.frozen && self.freeze_tick == self.last_tick;
-        let pair = match self.pair.as_mut() {
+        let pair = match self.pair.as_ref() {
             Some(p) if on_freeze_tick && p.elapsed_s() == 0.0 => p,
             _ => {
                 return Err(WakeError::Input {
@@ -856,15 +879,25 @@ impl EncounterState {
         };
         let axis = pair.frame().axis_ned;
         let shift = shift_ned_m - axis * shift_ned_m.dot(axis);
-        pair.translate(shift);
         self.aim_correction_ned_m += shift;
+        self.aim_drift_s = self.time_to_go_s.unwrap_or(0.0).max(0.0);
         if let Some(t) = self.target_ned_m.as_mut() {
             *t += shift;
         }
         Ok(())
     }
 
-    /// The total `correct_aim` shift applied on the freeze tick, NED, m (zero without one).
+    /// Velocity of the aim correction's drift, NED, m/s (zero without one, or once it is over).
+    pub fn aim_drift_velocity_ned_mps(&self) -> DVec3 {
+        if self.aim_drift_s > 0.0 && self.aim_drifted_ned_m != self.aim_correction_ned_m {
+            self.aim_correction_ned_m / self.aim_drift_s
+        } else {
+            DVec3::ZERO
+        }
+    }
+
+    /// The total `correct_aim` shift set on the freeze tick, NED, m (zero without one); the pair
+    /// has drifted all of it by the time to go at the freeze.
     pub fn aim_correction_ned_m(&self) -> DVec3 {
         self.aim_correction_ned_m
     }

@@ -496,10 +496,10 @@ fn same_inputs_same_field() {
     assert_eq!(run(), run());
 }
 
-/// `correct_aim` moves the frozen pair and its target across the axis only, and only on the
-/// freeze tick.
+/// `correct_aim` moves the frozen pair and its target across the axis only, only on the freeze
+/// tick, and without a jump: the pair drifts the shift over the time to go at the freeze.
 #[test]
-fn aim_correction_moves_the_frozen_pair_across_its_axis_on_the_freeze_tick_only() {
+fn aim_correction_drifts_the_frozen_pair_across_its_axis_over_the_time_to_go() {
     let cfg = seed001(15.0, 0.0, VortexSide::Right, 91.44);
     let mut enc = EncounterState::new(&cfg, None, 1.225).unwrap();
     let speed = 59.0;
@@ -516,26 +516,46 @@ fn aim_correction_moves_the_frozen_pair_across_its_axis_on_the_freeze_tick_only(
         p += vel * dt;
         enc.update(tick, tick as f64 * dt, p, vel).unwrap();
     }
+    let ttg = enc.time_to_go_s().unwrap();
     let pair = enc.field().unwrap().clone();
     let target = enc.target_ned_m().unwrap();
     let axis = pair.frame().axis_ned;
-    // A shift with a component along the axis: only the cross part is applied.
+    // A shift with a component along the axis: only the cross part is taken.
     let shift = pair.frame().right_ned * 2.0 + pair.frame().down_ned * -1.0 + axis * 5.0;
     enc.correct_aim(shift).unwrap();
     let cross = shift - axis * shift.dot(axis);
-    let moved = enc.field().unwrap().centre_ned_m() - pair.centre_ned_m();
-    assert!((moved - cross).length() < 1e-12, "{moved} vs {cross}");
-    assert!((enc.target_ned_m().unwrap() - target - cross).length() < 1e-12);
     assert!((enc.aim_correction_ned_m() - cross).length() < 1e-12);
-    assert_eq!(enc.field().unwrap().frame(), pair.frame());
+    assert!((enc.target_ned_m().unwrap() - target - cross).length() < 1e-12);
+    // No jump on the freeze tick: the field is where it was.
+    assert_eq!(enc.field().unwrap().centre_ned_m(), pair.centre_ned_m());
+    assert!((enc.aim_drift_velocity_ned_mps() - cross / ttg).length() < 1e-12);
     // A non-finite shift is refused and changes nothing.
     assert!(enc.correct_aim(DVec3::new(f64::NAN, 0.0, 0.0)).is_err());
-    // The next tick: too late.
-    p += vel * dt;
-    enc.update(tick + 1, (tick + 1) as f64 * dt, p, vel)
-        .unwrap();
+    let t_freeze = tick as f64 * dt;
+    let mut fly_to = |enc: &mut EncounterState, t: f64| -> f64 {
+        while (tick as f64) * dt < t - 1e-9 {
+            tick += 1;
+            p += vel * dt;
+            enc.update(tick, tick as f64 * dt, p, vel).unwrap();
+        }
+        tick as f64 * dt
+    };
+    let moved = |enc: &EncounterState| enc.field().unwrap().centre_ned_m() - pair.centre_ned_m();
+    let t_half = fly_to(&mut enc, t_freeze + 0.5 * ttg);
+    let half = moved(&enc);
+    let share = (t_half - t_freeze) / ttg;
+    assert!(
+        (half - cross * share).length() < 1e-9,
+        "{half} vs {}",
+        cross * share
+    );
+    // Too late once the pair has evolved.
     assert!(enc.correct_aim(DVec3::new(0.0, 1.0, 0.0)).is_err());
-    assert!((enc.aim_correction_ned_m() - cross).length() < 1e-12);
+    fly_to(&mut enc, t_freeze + ttg + 0.5);
+    let end = moved(&enc);
+    assert!((end - cross).length() < 1e-9, "{end} vs {cross}");
+    assert_eq!(enc.aim_drift_velocity_ned_mps(), DVec3::ZERO);
+    assert_eq!(enc.field().unwrap().frame(), pair.frame());
 }
 
 #[test]
