@@ -29,20 +29,20 @@ const EXP_SERIES_X: f64 = 1e-3;
 
 /// `exp(x)` for `x` in `[-EXP_SATURATION_X, 0]`, within 2 ulp of the library function.
 ///
-/// The Lamb-Oseen and Gaussian cores need one exponential per vortex and sample point, and the
-/// strip model samples 60 points at every RK4 stage, so the library call (an opaque function
-/// that no loop can vectorize) was a sixth of the in-wake step. This is Cody-Waite reduction
-/// `x = n ln2 + r`, `|r| <= ln2/2`, and the degree-12 Taylor polynomial of `exp(r)` (truncation
-/// below 3e-16 relative), scaled by `2^n` built in the exponent bits. Plain IEEE-754 `+ * -`
-/// and bit moves only (no fused multiply-add, no table), so every platform gives the same bits
-/// and the batch loops vectorize. Inputs below the range are clamped to it (the cores saturate
-/// there: `1 - exp(-40)` is 1.0 in f64); NaN propagates.
+/// The Lamb-Oseen and Gaussian cores need one exponential per vortex and sample point near a
+/// core, and the strip model samples 65 points at every RK4 stage, so the library call was a
+/// sixth of the in-wake step. This is the table method: `x = (32 m + j) ln2/32 + r` with
+/// `|r| <= ln2/64`, `exp(x) = 2^m 2^(j/32) exp(r)`, the table entry held as a sum of two doubles
+/// and `exp(r) - 1` a degree-6 Taylor polynomial (truncation below 4e-18). Plain IEEE-754
+/// `+ * -`, bit moves and a table load only (no fused multiply-add), so every platform gives the
+/// same bits. Inputs below the range are clamped to it (the cores saturate there:
+/// `1 - exp(-40)` is 1.0 in f64); NaN propagates.
 #[inline(always)]
 pub fn exp_neg(x: f64) -> f64 {
-    const LOG2E: f64 = std::f64::consts::LOG2_E;
-    // fdlibm's split of ln 2: `n * LN2_HI` is exact for |n| < 2^20.
-    const LN2_HI: f64 = 0.693_147_180_369_123_8;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const INV_LN2_32: f64 = 32.0 * std::f64::consts::LOG2_E;
+    // fdlibm's split of ln 2, over 32: `n * LN2_32_HI` is exact for |n| < 2^15.
+    const LN2_32_HI: f64 = 0.693_147_180_369_123_8 / 32.0;
+    const LN2_32_LO: f64 = 1.908_214_929_270_587_7e-10 / 32.0;
     // 1.5 * 2^52: adding it rounds to the nearest integer, which lands in the low mantissa bits.
     const SHIFTER: f64 = 6_755_399_441_055_744.0;
     // Selects that keep a NaN (every comparison with it is false).
@@ -52,46 +52,55 @@ pub fn exp_neg(x: f64) -> f64 {
         x
     };
     let x = if x > 0.0 { 0.0 } else { x };
-    let t = x * LOG2E + SHIFTER;
+    let t = x * INV_LN2_32 + SHIFTER;
     let n = t - SHIFTER;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
-    // 1 + r + r^2 q(r), q by Estrin's scheme over 1/k!, k = 2..12: the large terms are added
-    // last, which keeps the rounding within an ulp.
+    let r = (x - n * LN2_32_HI) - n * LN2_32_LO;
     let r2 = r * r;
-    let r4 = r2 * r2;
-    let r8 = r4 * r4;
-    let c = &EXP_TAYLOR;
-    let q01 = c[2] + c[3] * r;
-    let q23 = c[4] + c[5] * r;
-    let q45 = c[6] + c[7] * r;
-    let q67 = c[8] + c[9] * r;
-    let q89 = c[10] + c[11] * r;
-    let q03 = q01 + q23 * r2;
-    let q47 = q45 + q67 * r2;
-    let q810 = q89 + c[12] * r2;
-    let q = (q03 + q47 * r4) + q810 * r8;
-    let p = 1.0 + (r + r2 * q);
-    // 2^n from the integer in t's low bits (n in [-58, 0]: a normal number).
-    let n_bits = t.to_bits().wrapping_sub(SHIFTER.to_bits());
-    let scale = f64::from_bits(n_bits.wrapping_add(1023) << 52);
-    p * scale
+    let p1 = r + r2
+        * ((0.5 + r * (1.0 / 6.0)) + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
+    // n = 32 m + j, n in [-1847, 0] (a NaN gives some index in range; the result is NaN anyway).
+    let k = t.to_bits().wrapping_sub(SHIFTER.to_bits());
+    let (hi, lo) = EXP2_32[(k & 31) as usize];
+    let m = (k as i64) >> 5;
+    let scale = f64::from_bits(((m + 1023) as u64) << 52);
+    (hi + (hi * p1 + lo)) * scale
 }
 
-/// `1/k!` for `k = 0..=12`.
-const EXP_TAYLOR: [f64; 13] = [
-    1.0,
-    1.0,
-    0.5,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5040.0,
-    1.0 / 40320.0,
-    1.0 / 362_880.0,
-    1.0 / 3_628_800.0,
-    1.0 / 39_916_800.0,
-    1.0 / 479_001_600.0,
+/// `2^(j/32)` for `j = 0..32` as `hi + lo` (hi the nearest double, lo the rest), from exact
+/// decimal arithmetic.
+const EXP2_32: [(f64, f64); 32] = [
+    (1.0, 0.0),
+    (1.0218971486541166, 5.109225028973444e-17),
+    (1.0442737824274138, 8.551889705537965e-17),
+    (1.0671404006768237, -7.899853966841582e-17),
+    (1.0905077326652577, -3.046782079812471e-17),
+    (1.1143867425958924, 1.0410278456845571e-16),
+    (1.1387886347566916, 8.912812676025408e-17),
+    (1.1637248587775775, 3.8292048369240935e-17),
+    (1.189207115002721, 3.982015231465646e-17),
+    (1.215247359980469, -7.712630692681488e-17),
+    (1.241857812073484, 4.658027591836937e-17),
+    (1.2690509571917332, 2.667932131342186e-18),
+    (1.2968395546510096, 2.5382502794888315e-17),
+    (1.3252366431597413, -2.8587312100388614e-17),
+    (1.3542555469368927, 7.70094837980299e-17),
+    (1.383909881963832, -6.770511658794786e-17),
+    (std::f64::consts::SQRT_2, -9.667293313452913e-17),
+    (1.4451808069770467, -3.0237581349939873e-17),
+    (1.4768261459394993, -3.483994556892796e-17),
+    (1.5091644275934228, -1.016455327754295e-16),
+    (1.5422108254079407, 7.949834809697621e-17),
+    (1.5759808451078865, -1.0136916471278304e-17),
+    (1.6104903319492543, 2.4707192569797888e-17),
+    (1.645755478153965, -1.0125679913674773e-16),
+    (1.681792830507429, 8.199010020581497e-17),
+    (1.718619298122478, -1.851380418263111e-17),
+    (1.7562521603732995, 2.960140695448873e-17),
+    (1.7947090750031072, 1.8227458427912087e-17),
+    (1.8340080864093424, 3.283107224245627e-17),
+    (1.8741676341103, -6.122763413004143e-17),
+    (1.9152065613971474, -1.0619946056195963e-16),
+    (1.9571441241754002, 8.960767791036668e-17),
 ];
 
 /// The core model of one vortex (its radial shape; the strength is given separately).
