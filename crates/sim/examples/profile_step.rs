@@ -26,6 +26,10 @@ fn main() {
         freeze_tick_cost();
         return;
     }
+    if which == "passage" {
+        passage_cost(n);
+        return;
+    }
     let (mut sim, saved) = if which == "calm" {
         let sim = Sim::new(resolved(include_str!(
             "../../../config/scenarios/approach.toml"
@@ -97,5 +101,41 @@ fn freeze_tick_cost() {
         sim.aim,
         times[times.len() / 2] * 1e6,
         times[times.len() - 1] * 1e3
+    );
+}
+
+/// The mean cost of the ticks inside the vortex's reach over a whole Table V passage (+15/0 deg,
+/// 2,400 m out, controls held), repeated `n` times: a typical in-wake tick, where the bench's
+/// along-the-core case is the worst one.
+fn passage_cost(n: u64) {
+    let mut sc = resolved(include_str!(
+        "../../../config/scenarios/table5-g1500-r15-300ft.toml"
+    ));
+    sc.initial.distance_to_threshold_m = 2400.0;
+    sc.washout_data = None;
+    let mut total = 0.0;
+    let mut ticks = 0u64;
+    for _ in 0..n.max(1) {
+        let mut sim = Sim::new(sc.clone()).unwrap();
+        let trim = sim.trim_controls();
+        for _ in 0..(25 * 200) {
+            let reach = match &sim.interaction {
+                sim::runner::Interaction::Strip(s) => s.reach_radius_m(),
+                sim::runner::Interaction::Boxes(_) => 10.0,
+            };
+            let in_reach = sim.encounter.reaches(sim.aircraft.state.pos_ned_m, reach);
+            let t0 = std::time::Instant::now();
+            sim.step(&trim);
+            let dt = t0.elapsed().as_secs_f64();
+            // The freeze tick carries the aim's predictions: not a typical tick.
+            if in_reach && sim.encounter.freeze_tick() != Some(sim.tick() - 1) {
+                total += dt;
+                ticks += 1;
+            }
+        }
+    }
+    println!(
+        "ticks inside the vortex's reach (freeze tick excluded): {ticks}, mean {:.2} us/step",
+        total / ticks.max(1) as f64 * 1e6
     );
 }
