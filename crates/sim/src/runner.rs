@@ -272,30 +272,17 @@ impl Sim {
         {
             self.aim = Some(self.aim_at_predicted_path(controls));
         }
-        // Strip sections with flaps move with the flaps: refresh when they changed.
-        refresh_flaps(
+        let (out, (turb_ail, turb_elev, gust_ned)) = fly_tick(
+            &mut self.aircraft,
+            &self.encounter,
             &mut self.interaction,
             &mut self.flaps_for_strips,
-            self.aircraft.systems.flaps_deg,
-        );
-        let (turb_ail, turb_elev, gust_ned) = air_motion(
             self.sine_turbulence.as_ref(),
             self.dryden.as_mut(),
-            &self.aircraft,
+            controls,
         );
         let field = WakeField(&self.encounter);
         let wake_present = self.encounter.field().is_some();
-        let inputs = TickInputs {
-            wind_ned_mps: gust_ned,
-            field: if wake_present {
-                Some((&field, self.interaction.model()))
-            } else {
-                None
-            },
-            turb_aileron_rad: turb_ail,
-            turb_elevator_rad: turb_elev,
-        };
-        let out = self.aircraft.step(controls, &inputs);
         // Air data at the start of the tick, as the outputs are: the sensors see the wake. The
         // first RK4 stage already evaluated the air at that state.
         let air = out.diag.air.to_air();
@@ -493,18 +480,15 @@ impl Sim {
         let mut best = prev;
         let mut receding = 0u32;
         for i in 1..=n_max {
-            refresh_flaps(&mut interaction, &mut flaps, ac.systems.flaps_deg);
-            let (ail, elev, gust) = air_motion(self.sine_turbulence.as_ref(), dryden.as_mut(), &ac);
-            let field = WakeField(&enc);
-            let inputs = TickInputs {
-                wind_ned_mps: gust,
-                field: enc
-                    .field()
-                    .map(|_| (&field as &dyn flight::WindField, interaction.model())),
-                turb_aileron_rad: ail,
-                turb_elevator_rad: elev,
-            };
-            ac.step(controls, &inputs);
+            fly_tick(
+                &mut ac,
+                &enc,
+                &mut interaction,
+                &mut flaps,
+                self.sine_turbulence.as_ref(),
+                dryden.as_mut(),
+                controls,
+            );
             let st = ac.state;
             if ac.is_crashed() || !st.pos_ned_m.is_finite() {
                 return Some((best, i));
@@ -539,12 +523,38 @@ impl Sim {
     }
 }
 
-/// Strip sections with flaps move with the flaps: refresh the interaction model when they moved.
-fn refresh_flaps(interaction: &mut Interaction, flaps_for_strips: &mut f64, flaps_deg: f64) {
+/// The aircraft's part of a tick, shared by `Sim::step` and the aim's predictions so that a
+/// prediction flies exactly what the step will: refresh the flapped strip sections, make the
+/// turbulence and gust for the state at the start of the tick, and step the aircraft through
+/// the wake. Returns the outputs and the Table IV aileron and elevator inputs (rad) and gust
+/// (NED, m/s) it used.
+#[allow(clippy::too_many_arguments)]
+fn fly_tick(
+    aircraft: &mut Aircraft,
+    encounter: &EncounterState,
+    interaction: &mut Interaction,
+    flaps_for_strips: &mut f64,
+    sine: Option<&SineTurbulence>,
+    dryden: Option<&mut DrydenTurbulence>,
+    controls: &PilotControls,
+) -> (flight::Outputs, (f64, f64, DVec3)) {
+    // Strip sections with flaps move with the flaps: refresh when they changed.
+    let flaps_deg = aircraft.systems.flaps_deg;
     if (flaps_deg - *flaps_for_strips).abs() > 1e-9 {
         *flaps_for_strips = flaps_deg;
         interaction.set_flaps_deg(flaps_deg);
     }
+    let air = air_motion(sine, dryden, aircraft);
+    let field = WakeField(encounter);
+    let inputs = TickInputs {
+        wind_ned_mps: air.2,
+        field: encounter
+            .field()
+            .map(|_| (&field as &dyn flight::WindField, interaction.model())),
+        turb_aileron_rad: air.0,
+        turb_elevator_rad: air.1,
+    };
+    (aircraft.step(controls, &inputs), air)
 }
 
 /// This tick's Table IV equivalent aileron and elevator inputs (rad) and Dryden gust (NED, m/s)

@@ -987,9 +987,7 @@ impl EncounterState {
             None => out.iter_mut().for_each(|o| *o = DVec3::ZERO),
         }
     }
-}
 
-impl EncounterState {
     /// `VortexPair::wind_rigid_mps` of the placed pair; zero when there is none.
     pub fn wind_rigid_mps(
         &self,

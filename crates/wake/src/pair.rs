@@ -398,8 +398,8 @@ impl VortexPair {
     /// of the result are needed, and the core model is dispatched once per call instead of once
     /// per point. The body keeps its branches: in a crossing most points are far enough from a
     /// core to skip the exponential (a branch-free, vectorized body that computes it everywhere
-    /// made the 12,000-run sweep 27 % slower). Equal to `wind_ned_mps` of the same points rotated to body axes, to
-    /// rounding. Entries of the outputs beyond the shortest input are set to zero.
+    /// made the 12,000-run sweep 27 % slower). Equal to `wind_ned_mps` of the same points rotated
+    /// to body axes, to rounding. Entries of the outputs beyond the shortest input are set to zero.
     pub fn wind_rigid_mps(
         &self,
         origin_ned_m: DVec3,
@@ -431,23 +431,25 @@ impl VortexPair {
         };
         let pts = [&px[..n], &py[..n], &pz[..n]];
         let out = [&mut ox[..n], &mut oy[..n], &mut oz[..n]];
-        // One copy of the loop per shape family.
-        match self.profile.kernel().0 {
-            ShapeKernel::Exp => self.rigid_loop::<{ ShapeKernel::EXP }>(&axes, pts, out),
-            ShapeKernel::BurnhamHallock => self.rigid_loop::<{ ShapeKernel::BH }>(&axes, pts, out),
-            ShapeKernel::Rankine => self.rigid_loop::<{ ShapeKernel::RANKINE }>(&axes, pts, out),
+        // One inlined copy of the loop per shape family, each with its family a constant.
+        match self.profile.shape_kernel() {
+            ShapeKernel::Exp => self.rigid_loop(ShapeKernel::Exp, &axes, pts, out),
+            ShapeKernel::BurnhamHallock => {
+                self.rigid_loop(ShapeKernel::BurnhamHallock, &axes, pts, out)
+            }
+            ShapeKernel::Rankine => self.rigid_loop(ShapeKernel::Rankine, &axes, pts, out),
         }
     }
 
     /// The loop of `wind_rigid_mps` for one shape family (a copy per family).
     #[inline(always)]
-    fn rigid_loop<const KIND: u8>(
+    fn rigid_loop(
         &self,
+        kind: ShapeKernel,
         a: &RigidAxes,
         [px, py, pz]: [&[f64]; 3],
         [ox, oy, oz]: [&mut [f64]; 3],
     ) {
-        let kind = ShapeKernel::from_u8(KIND);
         let n = px.len();
         let (py, pz) = (&py[..n], &pz[..n]);
         let (ox, oy, oz) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);

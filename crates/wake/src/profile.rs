@@ -221,22 +221,6 @@ pub(crate) enum ShapeKernel {
     Rankine,
 }
 
-impl ShapeKernel {
-    /// Const-generic tags, so each batch loop is compiled for one family.
-    pub(crate) const EXP: u8 = 0;
-    pub(crate) const BH: u8 = 1;
-    pub(crate) const RANKINE: u8 = 2;
-
-    #[inline(always)]
-    pub(crate) const fn from_u8(tag: u8) -> ShapeKernel {
-        match tag {
-            Self::EXP => ShapeKernel::Exp,
-            Self::BH => ShapeKernel::BurnhamHallock,
-            _ => ShapeKernel::Rankine,
-        }
-    }
-}
-
 /// A ready-to-evaluate profile: core model plus optional truncation, with the constants of the
 /// hot loop precomputed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -315,17 +299,18 @@ impl VortexProfile {
     /// `f(r)/r` of the untruncated model as a function of `r^2`, 1/m^2.
     #[inline]
     fn shape_untruncated(&self, r2_m2: f64) -> f64 {
-        Self::untruncated(self.kernel().0, self.k_m2, r2_m2)
+        self.untruncated(self.shape_kernel(), r2_m2)
     }
 
-    /// The untruncated `g(r^2)` of a shape family with the profile constant `k_m2`. The
+    /// The untruncated `g(r^2)` of shape family `kind` with this profile's constant. The
     /// exponential cores take the exact potential `1/r^2` where `1 - exp(-x)` rounds to 1, the
     /// series `k (1 - x/2 + x^2/6 - x^3/24 + x^4/120)` near the axis (finite at `r = 0`), and
     /// the inlined `exp_neg` in between. Branches, not selects: across a body most points are
     /// far enough from a core to skip the exponential, and a point stays in its region from one
     /// RK4 stage to the next, so the branches predict well.
     #[inline(always)]
-    fn untruncated(kind: ShapeKernel, k_m2: f64, r2_m2: f64) -> f64 {
+    fn untruncated(&self, kind: ShapeKernel, r2_m2: f64) -> f64 {
+        let k_m2 = self.k_m2;
         match kind {
             ShapeKernel::Exp => {
                 let x = r2_m2 * k_m2;
@@ -348,24 +333,22 @@ impl VortexProfile {
         }
     }
 
-    /// Which untruncated shape the batch loops should use (they dispatch once per call, not per
-    /// point, so each loop body is branch-free).
+    /// The untruncated shape family, so batch loops can dispatch once per call, not per point.
     #[inline]
-    pub(crate) fn kernel(&self) -> (ShapeKernel, f64) {
-        let kind = match self.core {
+    pub(crate) fn shape_kernel(&self) -> ShapeKernel {
+        match self.core {
             CoreModel::LambOseen { .. } | CoreModel::Gaussian { .. } => ShapeKernel::Exp,
             CoreModel::BurnhamHallock { .. } => ShapeKernel::BurnhamHallock,
             CoreModel::Rankine { .. } => ShapeKernel::Rankine,
-        };
-        (kind, self.k_m2)
+        }
     }
 
-    /// `shape_per_m2` for the shape family `kind` (from `kernel()`): the one implementation
+    /// `shape_per_m2` for the shape family `kind` (from `shape_kernel()`): the one implementation
     /// behind the single-point and the batch queries, so both give the same bits.
     #[inline(always)]
     pub(crate) fn shape_of(&self, kind: ShapeKernel, r2_m2: f64) -> f64 {
         if r2_m2 <= self.model_r2_m2 {
-            Self::untruncated(kind, self.k_m2, r2_m2)
+            self.untruncated(kind, r2_m2)
         } else if r2_m2 < self.zero_r2_m2 {
             let r = r2_m2.sqrt();
             self.ramp_per_m2 * (self.zero_r_m - r) / r
@@ -377,7 +360,7 @@ impl VortexProfile {
     /// `g(r^2) = f(r)/r` including truncation, 1/m^2. Zero at and beyond the zero radius.
     #[inline]
     pub fn shape_per_m2(&self, r2_m2: f64) -> f64 {
-        self.shape_of(self.kernel().0, r2_m2)
+        self.shape_of(self.shape_kernel(), r2_m2)
     }
 
     /// Tangential speed at radius `r_m` for circulation `gamma_m2ps`, m/s (sign follows Gamma).

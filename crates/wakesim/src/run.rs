@@ -339,7 +339,7 @@ impl Recorder {
             flight::FlightStatus::OnGround => "on the ground".to_string(),
             flight::FlightStatus::Airborne => "airborne at the end of the run".to_string(),
         };
-        let summary = Summary {
+        let mut summary = Summary {
             scenario: info.scenario,
             ticks: self.ticks,
             duration_s: self.ticks as f64 / info.rate_hz,
@@ -358,16 +358,14 @@ impl Recorder {
                 .collect(),
             extra,
         };
-        let mut extra = summary;
         for (k, v) in info.encounter {
-            extra.extra.entry(k).or_insert(v);
+            summary.extra.entry(k).or_insert(v);
         }
         if let Some(u) = &self.udp {
-            extra
+            summary
                 .extra
                 .insert("motion_udp_send_errors".into(), u.errors.into());
         }
-        let summary = extra;
         std::fs::write(
             dir.join("summary.json"),
             serde_json::to_string_pretty(&summary)? + "\n",
