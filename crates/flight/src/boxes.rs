@@ -336,6 +336,7 @@ impl BoxModel {
             }
         }
         sec.kernel(k);
+        sec.differences(k);
         let (f, m) = sec.increment(k, 0..sec.len());
         self.coefficients_of(f + f_fus, m + m_fus)
     }

@@ -361,6 +361,129 @@ fn section_parts(
     (k * (cl * un - cd0 * uc), -k * (cl * uc + cd0 * un))
 }
 
+/// Per-section constants of the strips, for `strip_differences_loop`.
+struct SectionData<'a> {
+    ny: &'a [f64],
+    nz: &'a [f64],
+    qx: &'a [f64],
+    qy: &'a [f64],
+    qz: &'a [f64],
+    area: &'a [f64],
+    slope0: &'a [f64],
+    cl0: &'a [f64],
+    cl_max: &'a [f64],
+    cd0: &'a [f64],
+}
+
+/// The per-element outputs of `strip_differences_loop`: force and moment terms.
+struct Terms<'a> {
+    fx: &'a mut [f64],
+    fy: &'a mut [f64],
+    fz: &'a mut [f64],
+    mx: &'a mut [f64],
+    my: &'a mut [f64],
+    mz: &'a mut [f64],
+}
+
+/// An element's force increment `(dx, dn ny, dn nz)` from its body-x and normal parts, and its
+/// moment `q x dF` about the c.g. (`q` the force point).
+#[inline(always)]
+fn element_terms(dx: f64, dn: f64, [ny, nz]: [f64; 2], [qx, qy, qz]: [f64; 3]) -> [f64; 6] {
+    let (dy, dz) = (dn * ny, dn * nz);
+    [
+        dx,
+        dy,
+        dz,
+        qy * dz - qz * dy,
+        qz * dx - qx * dz,
+        qx * dy - qy * dx,
+    ]
+}
+
+/// The loop of `Sections::strip_differences`. Its outputs are separate `&mut` slices, so the
+/// compiler knows they alias nothing it reads and vectorizes the loop without run-time overlap
+/// checks.
+#[inline(always)]
+fn strip_differences_loop(
+    v: DVec3,
+    omega: DVec3,
+    pg: f64,
+    [px, py, pz]: [&[f64]; 3],
+    [wx, wy, wz]: [&[f64]; 3],
+    c: SectionData<'_>,
+    t: Terms<'_>,
+) {
+    let Terms {
+        fx,
+        fy,
+        fz,
+        mx,
+        my,
+        mz,
+    } = t;
+    let n = fx.len();
+    let (fy, fz, mx, my, mz) = (
+        &mut fy[..n],
+        &mut fz[..n],
+        &mut mx[..n],
+        &mut my[..n],
+        &mut mz[..n],
+    );
+    let (px, py, pz, wx, wy, wz) = (&px[..n], &py[..n], &pz[..n], &wx[..n], &wy[..n], &wz[..n]);
+    let (ny, nz, area, slope0) = (&c.ny[..n], &c.nz[..n], &c.area[..n], &c.slope0[..n]);
+    let (qx, qy, qz) = (&c.qx[..n], &c.qy[..n], &c.qz[..n]);
+    let (cl0, cl_max, cd0) = (&c.cl0[..n], &c.cl_max[..n], &c.cd0[..n]);
+    for e in 0..n {
+        // u0 = v + omega x p; u1 = u0 - wake
+        let u0x = v.x + (omega.y * pz[e] - omega.z * py[e]);
+        let u0y = v.y + (omega.z * px[e] - omega.x * pz[e]);
+        let u0z = v.z + (omega.x * py[e] - omega.y * px[e]);
+        let (u1x, u1y, u1z) = (u0x - wx[e], u0y - wy[e], u0z - wz[e]);
+        let a = slope0[e] * pg;
+        let un0 = u0y * ny[e] + u0z * nz[e];
+        let un1 = u1y * ny[e] + u1z * nz[e];
+        let (x0, n0) = section_parts(u0x, un0, area[e], a, cl0[e], cl_max[e], cd0[e]);
+        let (x1, n1) = section_parts(u1x, un1, area[e], a, cl0[e], cl_max[e], cd0[e]);
+        let [a0, a1, a2, a3, a4, a5] =
+            element_terms(x1 - x0, n1 - n0, [ny[e], nz[e]], [qx[e], qy[e], qz[e]]);
+        (fx[e], fy[e], fz[e], mx[e], my[e], mz[e]) = (a0, a1, a2, a3, a4, a5);
+    }
+}
+
+/// The six sums of `Sections::increment`, each as two interleaved partial sums (even and odd
+/// elements) added at the end: twelve independent chains instead of six, in a fixed order.
+#[inline(always)]
+fn range_sums(t: [&[f64]; 6]) -> [f64; 6] {
+    // No closures here: this runs inside each instruction set's copy, and must inline.
+    let len = t[0].len();
+    let [t0, t1, t2, t3, t4, t5] = t;
+    let t = [
+        &t0[..len],
+        &t1[..len],
+        &t2[..len],
+        &t3[..len],
+        &t4[..len],
+        &t5[..len],
+    ];
+    let mut even = [0.0f64; 6];
+    let mut odd = [0.0f64; 6];
+    for p in 0..len / 2 {
+        for k in 0..6 {
+            even[k] += t[k][2 * p];
+            odd[k] += t[k][2 * p + 1];
+        }
+    }
+    if len % 2 == 1 {
+        for k in 0..6 {
+            even[k] += t[k][len - 1];
+        }
+    }
+    for k in 0..6 {
+        even[k] += odd[k];
+    }
+    even
+}
+
 /// One strip as the kernel sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Element {
@@ -394,6 +517,12 @@ pub(crate) struct Sections {
     px: Vec<f64>,
     py: Vec<f64>,
     pz: Vec<f64>,
+    /// The largest distance of a sample point from the c.g., m.
+    radius_m: f64,
+    /// Force points of the strips in body axes, structure-of-arrays, m.
+    qx: Vec<f64>,
+    qy: Vec<f64>,
+    qz: Vec<f64>,
 }
 
 /// Per-call buffers of the kernel (allocated once, reused).
@@ -409,6 +538,9 @@ pub(crate) struct KernelScratch {
     slope: Vec<f64>,
     fx: Vec<f64>,
     fn_: Vec<f64>,
+    /// Per strip, `F(with) - F(without)` (body axes) and its moment about the c.g.: the terms
+    /// that `Sections::increment` sums.
+    terms: [Vec<f64>; 6],
 }
 
 impl Sections {
@@ -436,6 +568,10 @@ impl Sections {
             .chain(layout.fuselage.iter().map(|f| f.point_body_m))
             .collect();
         Sections {
+            radius_m: points.iter().map(|p| p.length()).fold(0.0, f64::max),
+            qx: elements.iter().map(|e| e.force_point_body_m.x).collect(),
+            qy: elements.iter().map(|e| e.force_point_body_m.y).collect(),
+            qz: elements.iter().map(|e| e.force_point_body_m.z).collect(),
             slope0: elements.iter().map(|e| e.lift_slope_per_rad).collect(),
             px: points.iter().map(|p| p.x).collect(),
             py: points.iter().map(|p| p.y).collect(),
@@ -481,6 +617,7 @@ impl Sections {
             slope: vec![0.0; m],
             fx: vec![0.0; m],
             fn_: vec![0.0; m],
+            terms: std::array::from_fn(|_| vec![0.0; self.elements.len()]),
         }
     }
 
@@ -497,6 +634,7 @@ impl Sections {
 
     /// Evaluate every entry. One straight loop over equal-length slices: no bounds checks, no
     /// branches, so it vectorizes.
+    #[inline(always)]
     pub(crate) fn kernel(&self, k: &mut KernelScratch) {
         let m = 2 * self.elements.len();
         let KernelScratch {
@@ -520,47 +658,58 @@ impl Sections {
         }
     }
 
-    /// Set both flows of every strip for the strip model: c.g. air velocity `v` plus rotation,
-    /// less the wake sampled at its control point (body axes, `k.wx..wz`, first `n` entries).
-    /// Structure-of-arrays throughout, so the loop vectorizes.
-    pub(crate) fn set_strip_flows(&self, k: &mut KernelScratch, v: DVec3, omega: DVec3, pg: f64) {
+    /// For every strip, the force with the wake less the force without it and its moment
+    /// (`k.terms`), for the c.g. air velocity `v` plus rotation, less the wake sampled at the
+    /// strip's control point (body axes, `k.wx..wz`). One loop, both flows and both section
+    /// evaluations per strip, nothing stored in between.
+    #[inline(always)]
+    pub(crate) fn strip_differences(&self, k: &mut KernelScratch, v: DVec3, omega: DVec3, pg: f64) {
         let n = self.elements.len();
-        let KernelScratch {
-            wx,
-            wy,
-            wz,
-            ux,
-            uy,
-            uz,
-            slope,
-            ..
-        } = k;
-        let (ux0, ux1) = ux.split_at_mut(n);
-        let (uy0, uy1) = uy.split_at_mut(n);
-        let (uz0, uz1) = uz.split_at_mut(n);
-        let (sl0, sl1) = slope.split_at_mut(n);
-        let (ux1, uy1, uz1, sl1) = (&mut ux1[..n], &mut uy1[..n], &mut uz1[..n], &mut sl1[..n]);
-        let (wx, wy, wz) = (&wx[..n], &wy[..n], &wz[..n]);
-        let (px, py, pz, a0) = (
-            &self.px[..n],
-            &self.py[..n],
-            &self.pz[..n],
-            &self.slope0[..n],
+        let [t0, t1, t2, t3, t4, t5] = &mut k.terms;
+        strip_differences_loop(
+            v,
+            omega,
+            pg,
+            [&self.px[..n], &self.py[..n], &self.pz[..n]],
+            [&k.wx[..n], &k.wy[..n], &k.wz[..n]],
+            SectionData {
+                ny: &self.ny[..n],
+                nz: &self.nz[..n],
+                qx: &self.qx[..n],
+                qy: &self.qy[..n],
+                qz: &self.qz[..n],
+                area: &self.area[..n],
+                slope0: &self.slope0[..n],
+                cl0: &self.cl0[..n],
+                cl_max: &self.cl_max[..n],
+                cd0: &self.cd0[..n],
+            },
+            Terms {
+                fx: &mut t0[..n],
+                fy: &mut t1[..n],
+                fz: &mut t2[..n],
+                mx: &mut t3[..n],
+                my: &mut t4[..n],
+                mz: &mut t5[..n],
+            },
         );
+    }
+
+    /// `k.terms` from the kernel's two evaluations of every element (the box model's path,
+    /// which sets its flows one by one).
+    pub(crate) fn differences(&self, k: &mut KernelScratch) {
+        let n = self.elements.len();
+        let KernelScratch { fx, fn_, terms, .. } = k;
         for e in 0..n {
-            // u0 = v + omega x p
-            let u0x = v.x + (omega.y * pz[e] - omega.z * py[e]);
-            let u0y = v.y + (omega.z * px[e] - omega.x * pz[e]);
-            let u0z = v.z + (omega.x * py[e] - omega.y * px[e]);
-            ux0[e] = u0x;
-            uy0[e] = u0y;
-            uz0[e] = u0z;
-            ux1[e] = u0x - wx[e];
-            uy1[e] = u0y - wy[e];
-            uz1[e] = u0z - wz[e];
-            let a = a0[e] * pg;
-            sl0[e] = a;
-            sl1[e] = a;
+            let t = element_terms(
+                fx[n + e] - fx[e],
+                fn_[n + e] - fn_[e],
+                [self.ny[e], self.nz[e]],
+                [self.qx[e], self.qy[e], self.qz[e]],
+            );
+            for (a, t) in terms.iter_mut().zip(t) {
+                a[e] = t;
+            }
         }
     }
 
@@ -582,30 +731,25 @@ impl Sections {
             pos_ned_m,
             ned_from_body,
             [&self.px, &self.py, &self.pz],
+            self.radius_m,
             [&mut k.wx, &mut k.wy, &mut k.wz],
         );
     }
 
-    /// Sum of `F(with) - F(without)` over elements `r`, and its moment about the c.g.
+    /// Sum of `F(with) - F(without)` over elements `r`, and its moment about the c.g. (from
+    /// `k.terms`; see `range_sums` for the order of the sums).
+    #[inline(always)]
     pub(crate) fn increment(&self, k: &KernelScratch, r: Range<usize>) -> (DVec3, DVec3) {
-        let n = self.elements.len();
-        let (fx0, fx1) = k.fx.split_at(n);
-        let (fn0, fn1) = k.fn_.split_at(n);
-        let mut f = DVec3::ZERO;
-        let mut m = DVec3::ZERO;
-        let items = self.elements[r.clone()]
-            .iter()
-            .zip(&fx0[r.clone()])
-            .zip(&fx1[r.clone()])
-            .zip(&fn0[r.clone()])
-            .zip(&fn1[r]);
-        for ((((el, x0), x1), n0), n1) in items {
-            let dn = n1 - n0;
-            let df = DVec3::new(x1 - x0, dn * el.normal_body.y, dn * el.normal_body.z);
-            f += df;
-            m += el.force_point_body_m.cross(df);
-        }
-        (f, m)
+        let [a, b, c, d, e, f] = &k.terms;
+        let [fx, fy, fz, mx, my, mz] = range_sums([
+            &a[r.clone()],
+            &b[r.clone()],
+            &c[r.clone()],
+            &d[r.clone()],
+            &e[r.clone()],
+            &f[r],
+        ]);
+        (DVec3::new(fx, fy, fz), DVec3::new(mx, my, mz))
     }
 
     /// Force (over half the density) of element `e` alone at velocity `u`; for coefficient
@@ -1059,7 +1203,24 @@ impl StripModel {
         field: &dyn WindField,
         k: &mut KernelScratch,
     ) -> InteractionBreakdown {
+        // The field dispatches its own loops (it is behind a trait object); the strip loops run
+        // with the widest instruction set the CPU has, with the baseline's bits.
         self.sample(input, field, k);
+        simd_dispatch::run(StripLoads {
+            model: self,
+            input,
+            k,
+        })
+    }
+
+    /// The strip loads from the sampled wake in `k`: flows, section kernel and sums. Inlined
+    /// into each instruction set's copy.
+    #[inline(always)]
+    fn loads_from_samples(
+        &self,
+        input: &InteractionInput,
+        k: &mut KernelScratch,
+    ) -> InteractionBreakdown {
         let v = input.air_vel_body_mps;
         let w = input.omega_body_radps;
         let pg = prandtl_glauert(
@@ -1067,17 +1228,16 @@ impl StripModel {
             self.layout.compressibility_mach_limit,
         );
         let sec = &self.sections;
-        sec.set_strip_flows(k, v, w, pg);
-        sec.kernel(k);
+        sec.strip_differences(k, v, w, pg);
         let half_rho = 0.5 * input.air.density_kgpm3;
         let loads = |(f, m): (DVec3, DVec3)| Loads {
             force_body_n: f * half_rho,
             moment_body_nm: m * half_rho,
         };
-        let [wing, htail, vtail] = self
-            .layout
-            .surface_ranges()
-            .map(|r| loads(sec.increment(k, r)));
+        let [r_wing, r_htail, r_vtail] = self.layout.surface_ranges();
+        let wing = loads(sec.increment(k, r_wing));
+        let htail = loads(sec.increment(k, r_htail));
+        let vtail = loads(sec.increment(k, r_vtail));
         let mut f_fus = DVec3::ZERO;
         let mut m_fus = DVec3::ZERO;
         for (i, st) in self.layout.fuselage.iter().enumerate() {
@@ -1133,6 +1293,21 @@ impl StripModel {
                 }
             })
             .collect()
+    }
+}
+
+/// The arguments of `StripModel::loads_from_samples`, for `simd_dispatch::run`.
+struct StripLoads<'a> {
+    model: &'a StripModel,
+    input: &'a InteractionInput,
+    k: &'a mut KernelScratch,
+}
+
+impl simd_dispatch::WithSimd for StripLoads<'_> {
+    type Output = InteractionBreakdown;
+    #[inline(always)]
+    fn with_simd<S: simd_dispatch::Simd>(self, _simd: S) -> InteractionBreakdown {
+        self.model.loads_from_samples(self.input, self.k)
     }
 }
 

@@ -20,14 +20,17 @@ pub trait WindField {
     /// `ned_from_body`, points and results as structure-of-arrays in body axes. The strip model
     /// asks this way at every RK4 stage; a field that can answer in the body's axes directly
     /// (the vortex pair) overrides it to skip the NED positions and the rotation of each result.
-    /// All slices have the same length.
+    /// All slices have the same length. Every point lies within `points_radius_m` of the body
+    /// origin (an upper bound, so a field can skip what cannot reach that sphere).
     fn wind_body_mps(
         &self,
         pos_ned_m: DVec3,
         ned_from_body: &DMat3,
         points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
         out_body_mps: [&mut [f64]; 3],
     ) {
+        let _ = points_radius_m;
         // In chunks on the stack: one `wind_ned_mps` call for a whole airframe, no allocation.
         const CHUNK: usize = 128;
         let [px, py, pz] = points_body_m;

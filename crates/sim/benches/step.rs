@@ -1,6 +1,7 @@
 //! One full simulation step: aircraft (4 RK4 stages), 58 strips and the vortex pair at every
 //! stage, seed 001 turbulence, air data and the washout. Two cases: the calm approach, and a
-//! Table V encounter with the aircraft inside the truncated field (psi 0: along the core).
+//! Table V encounter with the aircraft inside the truncated field (psi 0: along the core), with
+//! and without the washout, and without it on the baseline instruction set.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flight::AircraftData;
@@ -22,6 +23,7 @@ fn resolved(text: &str) -> Scenario {
 }
 
 fn bench(c: &mut Criterion) {
+    eprintln!("hot loops on: {}", simd_dispatch::isa_name());
     let calm = resolved(include_str!("../../../config/scenarios/approach.toml"));
     let mut enc = resolved(include_str!(
         "../../../config/scenarios/table5-g1500-r15-300ft.toml"
@@ -49,13 +51,17 @@ fn bench(c: &mut Criterion) {
     let saved = (sim.aircraft.clone(), sim.encounter.clone());
     // With the washout, and without it: the "full step" (aircraft, 58 strips and the
     // pair at every RK4 stage, turbulence) plus air data and metrics, as unmanned sweeps run it.
+    // The last case runs the hot loops compiled for the baseline instruction set only (SSE2),
+    // as a CPU without AVX2 would.
     for name in [
         "sim_step_in_wake_58_strips_turbulence",
         "sim_step_in_wake_no_washout",
+        "sim_step_in_wake_no_washout_baseline_isa",
     ] {
-        if name.ends_with("no_washout") {
+        if name.contains("no_washout") {
             sim.washout = None;
         }
+        simd_dispatch::set_baseline_only(name.ends_with("baseline_isa"));
         sim.aircraft = saved.0.clone();
         sim.encounter = saved.1.clone();
         let mut n = 0u32;

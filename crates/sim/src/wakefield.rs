@@ -19,9 +19,15 @@ impl WindField for WakeField<'_> {
         pos_ned_m: DVec3,
         ned_from_body: &DMat3,
         points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
         out_body_mps: [&mut [f64]; 3],
     ) {
-        self.0
-            .wind_rigid_mps(pos_ned_m, ned_from_body, points_body_m, out_body_mps);
+        self.0.wind_rigid_mps(
+            pos_ned_m,
+            ned_from_body,
+            points_body_m,
+            points_radius_m,
+            out_body_mps,
+        );
     }
 }

@@ -994,10 +994,17 @@ impl EncounterState {
         origin_ned_m: DVec3,
         ned_from_body: &glam::DMat3,
         points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
         out_body_mps: [&mut [f64]; 3],
     ) {
         match self.field() {
-            Some(p) => p.wind_rigid_mps(origin_ned_m, ned_from_body, points_body_m, out_body_mps),
+            Some(p) => p.wind_rigid_mps(
+                origin_ned_m,
+                ned_from_body,
+                points_body_m,
+                points_radius_m,
+                out_body_mps,
+            ),
             None => out_body_mps.into_iter().for_each(|o| o.fill(0.0)),
         }
     }

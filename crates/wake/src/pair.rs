@@ -11,7 +11,7 @@ use std::f64::consts::TAU;
 use crate::error::{
     ConfigError, WakeError, check_finite, check_finite_vec, non_negative, positive,
 };
-use crate::profile::{CoreModel, ShapeKernel, Truncation, VortexProfile};
+use crate::profile::{CoreModel, Truncation, VortexProfile};
 use crate::transport::{CrossState, Evolution, integrate};
 
 /// Sub-step cap of `step`: 10^7 RK4 steps of 0.05 s cover 5.8 days of wake life.
@@ -390,21 +390,64 @@ impl VortexPair {
         self.frame.right_ned * v_right + self.frame.down_ned * v_down
     }
 
-    /// Induced velocity in body axes at points fixed in a rigid body at `origin_ned_m` with
-    /// attitude `ned_from_body`, the points and results as structure-of-arrays (m, m/s).
+    /// Induced velocity in body axes (m/s) at points fixed in a rigid body at `origin_ned_m`
+    /// with attitude `ned_from_body`, points and results as structure-of-arrays in body axes
+    /// (the strip model's query at every RK4 stage). Only the two cross-plane coordinates of each
+    /// point are needed. Every point must lie within `points_radius_m` of the origin (an upper
+    /// bound; `f64::INFINITY` when unknown): a vortex that cannot reach that sphere is skipped,
+    /// and one too far for its exponential to matter is evaluated without it. The loops are
+    /// branch-free so that they vectorize. Bit for bit equal to `velocity_at_ned_mps` of the
+    /// same points in cross-plane coordinates. Entries of the outputs beyond the shortest input
+    /// are set to zero.
     ///
-    /// This is the strip model's hot path: the cross-plane coordinates of each point are
-    /// `(origin - centre) . e + p_body . (ned_from_body^T e)`, so no NED position and no rotation
-    /// of the result are needed, and the core model is dispatched once per call instead of once
-    /// per point. The body keeps its branches: in a crossing most points are far enough from a
-    /// core to skip the exponential (a branch-free, vectorized body that computes it everywhere
-    /// made the 12,000-run sweep 27 % slower). Equal to `wind_ned_mps` of the same points rotated
-    /// to body axes, to rounding. Entries of the outputs beyond the shortest input are set to zero.
+    /// Runs with the widest vector instruction set the CPU has (`simd_dispatch`), with the same
+    /// bits as the baseline build.
     pub fn wind_rigid_mps(
         &self,
         origin_ned_m: DVec3,
         ned_from_body: &DMat3,
         points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        simd_dispatch::run(RigidQuery {
+            pair: self,
+            origin_ned_m,
+            ned_from_body,
+            points_body_m,
+            points_radius_m,
+            out_body_mps,
+        });
+    }
+
+    /// `wind_rigid_mps` compiled for the baseline instruction set only: the reference the
+    /// dispatched query must match bit for bit.
+    pub fn wind_rigid_mps_baseline(
+        &self,
+        origin_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
+        out_body_mps: [&mut [f64]; 3],
+    ) {
+        simd_dispatch::run_baseline(RigidQuery {
+            pair: self,
+            origin_ned_m,
+            ned_from_body,
+            points_body_m,
+            points_radius_m,
+            out_body_mps,
+        });
+    }
+
+    /// The body of `wind_rigid_mps`, inlined into each instruction set's copy.
+    #[inline(always)]
+    fn rigid_batch(
+        &self,
+        origin_ned_m: DVec3,
+        ned_from_body: &DMat3,
+        points_body_m: [&[f64]; 3],
+        points_radius_m: f64,
         out_body_mps: [&mut [f64]; 3],
     ) {
         let [px, py, pz] = points_body_m;
@@ -423,56 +466,60 @@ impl VortexPair {
         let right_b = body_from_ned * self.frame.right_ned;
         let down_b = body_from_ned * self.frame.down_ned;
         let rel = origin_ned_m - self.centre_ned_m;
-        let axes = RigidAxes {
-            y0: rel.dot(self.frame.right_ned),
-            z0: rel.dot(self.frame.down_ned),
-            right_b,
-            down_b,
-        };
-        let pts = [&px[..n], &py[..n], &pz[..n]];
-        let out = [&mut ox[..n], &mut oy[..n], &mut oz[..n]];
-        // One inlined copy of the loop per shape family, each with its family a constant.
-        match self.profile.shape_kernel() {
-            ShapeKernel::Exp => self.rigid_loop(ShapeKernel::Exp, &axes, pts, out),
-            ShapeKernel::BurnhamHallock => {
-                self.rigid_loop(ShapeKernel::BurnhamHallock, &axes, pts, out)
-            }
-            ShapeKernel::Rankine => self.rigid_loop(ShapeKernel::Rankine, &axes, pts, out),
-        }
-    }
-
-    /// The loop of `wind_rigid_mps` for one shape family (a copy per family).
-    #[inline(always)]
-    fn rigid_loop(
-        &self,
-        kind: ShapeKernel,
-        a: &RigidAxes,
-        [px, py, pz]: [&[f64]; 3],
-        [ox, oy, oz]: [&mut [f64]; 3],
-    ) {
-        let n = px.len();
-        let (py, pz) = (&py[..n], &pz[..n]);
-        let (ox, oy, oz) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);
+        let (y0, z0) = (rel.dot(self.frame.right_ned), rel.dot(self.frame.down_ned));
         let hs = self.half_spacing_m;
+        let radius = if points_radius_m >= 0.0 {
+            points_radius_m
+        } else {
+            f64::INFINITY
+        };
+        let plan = |yc: f64| {
+            let dy = y0 - yc;
+            let d = (dy * dy + z0 * z0).sqrt();
+            (
+                self.profile.band_for(d - radius),
+                self.profile.ramp_needed(d + radius),
+            )
+        };
+        let ((band_r, ramp_r), (band_l, ramp_l)) = (plan(hs), plan(-hs));
         let got = self.gamma_over_tau;
-        let prof = &self.profile;
-        let (r, d) = (a.right_b, a.down_b);
-        for i in 0..n {
-            let y = a.y0 + (r.x * px[i] + r.y * py[i] + r.z * pz[i]);
-            let z = a.z0 + (d.x * px[i] + d.y * py[i] + d.z * pz[i]);
-            let z2 = z * z;
-            let dy_r = y - hs;
-            let dy_l = y + hs;
-            let r2_r = dy_r * dy_r + z2;
-            let r2_l = dy_l * dy_l + z2;
+        let (r, d) = (right_b, down_b);
+        // In chunks on the stack: cross-plane coordinates, then each vortex's rotation rate,
+        // then the sum rotated to body axes.
+        const CHUNK: usize = 64;
+        let mut start = 0;
+        while start < n {
+            let m = (n - start).min(CHUNK);
+            let end = start + m;
+            let (cx, cy, cz) = (&px[start..end], &py[start..end], &pz[start..end]);
+            let mut y = [0.0; CHUNK];
+            let mut z = [0.0; CHUNK];
+            let (y, z) = (&mut y[..m], &mut z[..m]);
+            for i in 0..m {
+                y[i] = y0 + (r.x * cx[i] + r.y * cy[i] + r.z * cz[i]);
+                z[i] = z0 + (d.x * cx[i] + d.y * cy[i] + d.z * cz[i]);
+            }
             // As `velocity_at_ned_mps`: right core negative, v = om (axis x d).
-            let om_r = -got * prof.shape_of(kind, r2_r);
-            let om_l = got * prof.shape_of(kind, r2_l);
-            let v_right = -z * (om_r + om_l);
-            let v_down = om_r * dy_r + om_l * dy_l;
-            ox[i] = r.x * v_right + d.x * v_down;
-            oy[i] = r.y * v_right + d.y * v_down;
-            oz[i] = r.z * v_right + d.z * v_down;
+            let mut om_r = [0.0; CHUNK];
+            let mut om_l = [0.0; CHUNK];
+            let (om_r, om_l) = (&mut om_r[..m], &mut om_l[..m]);
+            self.profile
+                .scaled_shape_batch(band_r, ramp_r, hs, -got, y, z, om_r);
+            self.profile
+                .scaled_shape_batch(band_l, ramp_l, -hs, got, y, z, om_l);
+            let (ox, oy, oz) = (
+                &mut ox[start..end],
+                &mut oy[start..end],
+                &mut oz[start..end],
+            );
+            for i in 0..m {
+                let v_right = -z[i] * (om_r[i] + om_l[i]);
+                let v_down = om_r[i] * (y[i] - hs) + om_l[i] * (y[i] + hs);
+                ox[i] = r.x * v_right + d.x * v_down;
+                oy[i] = r.y * v_right + d.y * v_down;
+                oz[i] = r.z * v_right + d.z * v_down;
+            }
+            start = end;
         }
     }
 
@@ -504,14 +551,28 @@ impl VortexPair {
     }
 }
 
-/// The wake's cross-plane axes seen from a rigid body (see `wind_rigid_mps`).
-struct RigidAxes {
-    /// Cross-plane coordinates of the body origin relative to the pair midpoint, m.
-    y0: f64,
-    z0: f64,
-    /// The wake's right and down unit vectors in body axes.
-    right_b: DVec3,
-    down_b: DVec3,
+/// The arguments of `wind_rigid_mps`, for `simd_dispatch::run`.
+struct RigidQuery<'a> {
+    pair: &'a VortexPair,
+    origin_ned_m: DVec3,
+    ned_from_body: &'a DMat3,
+    points_body_m: [&'a [f64]; 3],
+    points_radius_m: f64,
+    out_body_mps: [&'a mut [f64]; 3],
+}
+
+impl simd_dispatch::WithSimd for RigidQuery<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: simd_dispatch::Simd>(self, _simd: S) {
+        self.pair.rigid_batch(
+            self.origin_ned_m,
+            self.ned_from_body,
+            self.points_body_m,
+            self.points_radius_m,
+            self.out_body_mps,
+        );
+    }
 }
 
 impl WindField for VortexPair {

@@ -31,20 +31,35 @@ const EXP_SERIES_X: f64 = 1e-3;
 ///
 /// The Lamb-Oseen and Gaussian cores need one exponential per vortex and sample point near a
 /// core, and the strip model samples 65 points at every RK4 stage, so the library call was a
-/// sixth of the in-wake step. This is the table method: `x = (32 m + j) ln2/32 + r` with
-/// `|r| <= ln2/64`, `exp(x) = 2^m 2^(j/32) exp(r)`, the table entry held as a sum of two doubles
-/// and `exp(r) - 1` a degree-6 Taylor polynomial (truncation below 4e-18). Plain IEEE-754
-/// `+ * -`, bit moves and a table load only (no fused multiply-add), so every platform gives the
-/// same bits. Inputs below the range are clamped to it (the cores saturate there:
-/// `1 - exp(-40)` is 1.0 in f64); NaN propagates.
+/// sixth of the in-wake step. Range reduction `x = n ln2 + r` with `|r| <= ln2/2` (`ln2` split
+/// in two so `n ln2` is exact), `exp(r) - 1` by its Taylor polynomial of degree 13 (truncation
+/// below 5e-18) in Estrin's scheme, and `2^n` built in the exponent bits. No table and no
+/// branch, so a loop around it vectorizes; plain IEEE-754 `+ * -` and integer bit moves only (no
+/// fused multiply-add), so every platform and vector width gives the same bits. Inputs below
+/// the range are clamped to it (the cores saturate there: `1 - exp(-40)` is 1.0 in f64); NaN
+/// propagates.
 #[inline(always)]
 pub fn exp_neg(x: f64) -> f64 {
-    const INV_LN2_32: f64 = 32.0 * std::f64::consts::LOG2_E;
-    // fdlibm's split of ln 2, over 32: `n * LN2_32_HI` is exact for |n| < 2^15.
-    const LN2_32_HI: f64 = 0.693_147_180_369_123_8 / 32.0;
-    const LN2_32_LO: f64 = 1.908_214_929_270_587_7e-10 / 32.0;
+    // fdlibm's split of ln 2: `n * LN2_HI` is exact for |n| < 2^11.
+    const LN2_HI: f64 = 0.693_147_180_369_123_8;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // 1.5 * 2^52: adding it rounds to the nearest integer, which lands in the low mantissa bits.
     const SHIFTER: f64 = 6_755_399_441_055_744.0;
+    // 1/k! for k = 2..=13.
+    const C: [f64; 12] = [
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
     // Selects that keep a NaN (every comparison with it is false).
     let x = if x < -EXP_SATURATION_X {
         -EXP_SATURATION_X
@@ -52,56 +67,23 @@ pub fn exp_neg(x: f64) -> f64 {
         x
     };
     let x = if x > 0.0 { 0.0 } else { x };
-    let t = x * INV_LN2_32 + SHIFTER;
+    let t = x * std::f64::consts::LOG2_E + SHIFTER;
     let n = t - SHIFTER;
-    let r = (x - n * LN2_32_HI) - n * LN2_32_LO;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
     let r2 = r * r;
-    let p1 = r + r2
-        * ((0.5 + r * (1.0 / 6.0)) + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
-    // n = 32 m + j, n in [-1847, 0] (a NaN gives some index in range; the result is NaN anyway).
-    let k = t.to_bits().wrapping_sub(SHIFTER.to_bits());
-    let (hi, lo) = EXP2_32[(k & 31) as usize];
-    let m = (k as i64) >> 5;
-    let scale = f64::from_bits(((m + 1023) as u64) << 52);
-    (hi + (hi * p1 + lo)) * scale
+    let r4 = r2 * r2;
+    let b0 = (C[0] + C[1] * r) + (C[2] + C[3] * r) * r2;
+    let b1 = (C[4] + C[5] * r) + (C[6] + C[7] * r) * r2;
+    let b2 = (C[8] + C[9] * r) + (C[10] + C[11] * r) * r2;
+    let q = (b0 + b1 * r4) + b2 * (r4 * r4);
+    let p = r + r2 * q;
+    // n in [-58, 0] sits in the low bits of t; 2^n has the biased exponent n + 1023.
+    let biased = t
+        .to_bits()
+        .wrapping_sub(SHIFTER.to_bits())
+        .wrapping_add(1023);
+    (1.0 + p) * f64::from_bits(biased << 52)
 }
-
-/// `2^(j/32)` for `j = 0..32` as `hi + lo` (hi the nearest double, lo the rest), from exact
-/// decimal arithmetic.
-const EXP2_32: [(f64, f64); 32] = [
-    (1.0, 0.0),
-    (1.0218971486541166, 5.109225028973444e-17),
-    (1.0442737824274138, 8.551889705537965e-17),
-    (1.0671404006768237, -7.899853966841582e-17),
-    (1.0905077326652577, -3.046782079812471e-17),
-    (1.1143867425958924, 1.0410278456845571e-16),
-    (1.1387886347566916, 8.912812676025408e-17),
-    (1.1637248587775775, 3.8292048369240935e-17),
-    (1.189207115002721, 3.982015231465646e-17),
-    (1.215247359980469, -7.712630692681488e-17),
-    (1.241857812073484, 4.658027591836937e-17),
-    (1.2690509571917332, 2.667932131342186e-18),
-    (1.2968395546510096, 2.5382502794888315e-17),
-    (1.3252366431597413, -2.8587312100388614e-17),
-    (1.3542555469368927, 7.70094837980299e-17),
-    (1.383909881963832, -6.770511658794786e-17),
-    (std::f64::consts::SQRT_2, -9.667293313452913e-17),
-    (1.4451808069770467, -3.0237581349939873e-17),
-    (1.4768261459394993, -3.483994556892796e-17),
-    (1.5091644275934228, -1.016455327754295e-16),
-    (1.5422108254079407, 7.949834809697621e-17),
-    (1.5759808451078865, -1.0136916471278304e-17),
-    (1.6104903319492543, 2.4707192569797888e-17),
-    (1.645755478153965, -1.0125679913674773e-16),
-    (1.681792830507429, 8.199010020581497e-17),
-    (1.718619298122478, -1.851380418263111e-17),
-    (1.7562521603732995, 2.960140695448873e-17),
-    (1.7947090750031072, 1.8227458427912087e-17),
-    (1.8340080864093424, 3.283107224245627e-17),
-    (1.8741676341103, -6.122763413004143e-17),
-    (1.9152065613971474, -1.0619946056195963e-16),
-    (1.9571441241754002, 8.960767791036668e-17),
-];
 
 /// The core model of one vortex (its radial shape; the strength is given separately).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -208,6 +190,23 @@ impl Truncation {
         }
         Ok(())
     }
+}
+
+/// `k (1 - e^-x) / x` near the axis by its series (finite at `x = 0`).
+#[inline(always)]
+fn exp_series(k_m2: f64, x: f64) -> f64 {
+    k_m2 * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0))))
+}
+
+/// Which regions of a profile a batch of points can reach (see `VortexProfile::band_for`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Band {
+    /// Every point is beyond the zero radius: the vortex adds exactly nothing.
+    Zero,
+    /// No point is close enough for `1 - exp(-x)` to differ from 1.0 (exponential cores).
+    NoExp,
+    /// Anything.
+    Full,
 }
 
 /// The untruncated shape family, for loops that dispatch once per batch.
@@ -317,7 +316,7 @@ impl VortexProfile {
                 if x > EXP_SATURATION_X {
                     1.0 / r2_m2
                 } else if x < EXP_SERIES_X {
-                    k_m2 * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0))))
+                    exp_series(k_m2, x)
                 } else {
                     (1.0 - exp_neg(-x)) / r2_m2
                 }
@@ -354,6 +353,156 @@ impl VortexProfile {
             self.ramp_per_m2 * (self.zero_r_m - r) / r
         } else {
             0.0
+        }
+    }
+
+    /// How much of the profile points at least `r_min_m` from the axis can need: the batch
+    /// loop then skips the exponential (or the whole vortex) where it cannot change a bit.
+    pub(crate) fn band_for(&self, r_min_m: f64) -> Band {
+        // A micrometre of margin covers the rounding of the points' own distances.
+        let r_min_m = r_min_m - 1e-6;
+        if r_min_m >= self.zero_r_m {
+            return Band::Zero;
+        }
+        if self.shape_kernel() == ShapeKernel::Exp && r_min_m > 0.0 {
+            let r2 = r_min_m * r_min_m;
+            // `1 - exp(-x)` is exactly 1.0 from x = 37.4 on, and beyond the model radius only
+            // the ramp is used.
+            if r2 * self.k_m2 >= EXP_SATURATION_X || r2 > self.model_r2_m2 {
+                return Band::NoExp;
+            }
+        }
+        Band::Full
+    }
+
+    /// Whether points up to `r_max_m` from the axis can lie beyond the model radius, where the
+    /// truncation ramp (a square root) is needed.
+    pub(crate) fn ramp_needed(&self, r_max_m: f64) -> bool {
+        self.truncation.is_some() && r_max_m + 1e-6 > self.model_r2_m2.sqrt()
+    }
+
+    /// `om[i] = scale * g(r_i^2)` for the points `(y[i], z[i])` of a cross plane whose vortex
+    /// axis is at `(yc, 0)`: the batch form of `shape_of`, bit for bit the same. Branch-free
+    /// (every region is computed and the right one selected), so the loop vectorizes; `band`
+    /// (from `band_for`) drops the regions no point can reach, and `Band::Zero` just zeroes `om`;
+    /// `ramp` false (from `ramp_needed`) drops the truncation where every point is inside the
+    /// model radius.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn scaled_shape_batch(
+        &self,
+        band: Band,
+        ramp: bool,
+        yc: f64,
+        scale: f64,
+        y: &[f64],
+        z: &[f64],
+        om: &mut [f64],
+    ) {
+        let kind = self.shape_kernel();
+        let trunc = ramp && self.truncation.is_some();
+        // One inlined copy of the loop per case, each with its case constant.
+        match (band, kind, trunc) {
+            (Band::Zero, ..) => om.fill(0.0),
+            (Band::NoExp, ShapeKernel::Exp, true) => {
+                self.shape_loop::<false, true>(ShapeKernel::Exp, yc, scale, y, z, om)
+            }
+            (Band::NoExp, ShapeKernel::Exp, false) => {
+                self.shape_loop::<false, false>(ShapeKernel::Exp, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::Exp, true) => {
+                self.shape_loop::<true, true>(ShapeKernel::Exp, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::Exp, false) => {
+                self.shape_loop::<true, false>(ShapeKernel::Exp, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::BurnhamHallock, true) => {
+                self.shape_loop::<false, true>(ShapeKernel::BurnhamHallock, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::BurnhamHallock, false) => {
+                self.shape_loop::<false, false>(ShapeKernel::BurnhamHallock, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::Rankine, true) => {
+                self.shape_loop::<false, true>(ShapeKernel::Rankine, yc, scale, y, z, om)
+            }
+            (_, ShapeKernel::Rankine, false) => {
+                self.shape_loop::<false, false>(ShapeKernel::Rankine, yc, scale, y, z, om)
+            }
+        }
+    }
+
+    /// The loop of `scaled_shape_batch`. Each region gives `g` as `num / den`, so one division
+    /// serves all of them: the exponential cores `(1 - e^-x) / r^2` (`EXP` false: `1 / r^2`),
+    /// Burnham-Hallock `1 / (r_c^2 + r^2)`, Rankine `1 / max(a^2, r^2)`, the truncation ramp
+    /// `ramp (R2 - r) / r` and the zero field `0 / 1`; the series near the axis needs none.
+    #[inline(always)]
+    fn shape_loop<const EXP: bool, const TRUNC: bool>(
+        &self,
+        kind: ShapeKernel,
+        yc: f64,
+        scale: f64,
+        y: &[f64],
+        z: &[f64],
+        om: &mut [f64],
+    ) {
+        let n = om.len();
+        let (y, z) = (&y[..n], &z[..n]);
+        let k_m2 = self.k_m2;
+        let (r1_sq, r2_sq, r_zero, ramp) = (
+            self.model_r2_m2,
+            self.zero_r2_m2,
+            self.zero_r_m,
+            self.ramp_per_m2,
+        );
+        for i in 0..n {
+            let dy = y[i] - yc;
+            let r2_m2 = dy * dy + z[i] * z[i];
+            let (num, den) = match kind {
+                ShapeKernel::Exp => {
+                    if EXP {
+                        (1.0 - exp_neg(-(r2_m2 * k_m2)), r2_m2)
+                    } else {
+                        (1.0, r2_m2)
+                    }
+                }
+                ShapeKernel::BurnhamHallock => (1.0, k_m2 + r2_m2),
+                ShapeKernel::Rankine => (1.0, if r2_m2 < k_m2 { k_m2 } else { r2_m2 }),
+            };
+            let (num, den) = if TRUNC {
+                let r = r2_m2.sqrt();
+                let inside = r2_m2 <= r1_sq;
+                let ramped = r2_m2 < r2_sq;
+                (
+                    if inside {
+                        num
+                    } else if ramped {
+                        ramp * (r_zero - r)
+                    } else {
+                        0.0
+                    },
+                    if inside {
+                        den
+                    } else if ramped {
+                        r
+                    } else {
+                        1.0
+                    },
+                )
+            } else {
+                (num, den)
+            };
+            let g = num / den;
+            let g = if EXP && kind == ShapeKernel::Exp {
+                let x = r2_m2 * k_m2;
+                if x < EXP_SERIES_X {
+                    exp_series(k_m2, x)
+                } else {
+                    g
+                }
+            } else {
+                g
+            };
+            om[i] = scale * g;
         }
     }
 

@@ -319,11 +319,13 @@ fn rigid_body_query_matches_the_ned_query_rotated_to_body_axes() {
             let py: Vec<f64> = pts.iter().map(|p| p.y).collect();
             let pz: Vec<f64> = pts.iter().map(|p| p.z).collect();
             let n = pts.len();
+            let radius = pts.iter().map(|p| p.length()).fold(0.0, f64::max);
             let (mut ox, mut oy, mut oz) = (vec![9.0; n + 3], vec![9.0; n + 3], vec![9.0; n + 3]);
             pair.wind_rigid_mps(
                 origin,
                 &ned_from_body,
                 [&px, &py, &pz],
+                radius,
                 [&mut ox, &mut oy, &mut oz],
             );
             let ned: Vec<DVec3> = pts.iter().map(|p| origin + ned_from_body * *p).collect();
@@ -347,6 +349,75 @@ fn rigid_body_query_matches_the_ned_query_rotated_to_body_axes() {
                     .chain(&oz[n..])
                     .all(|v| *v == 0.0)
             );
+        }
+    }
+}
+
+/// The rigid-body query skips a vortex that cannot reach the body's sphere and the exponential
+/// where it cannot matter: neither shortcut changes a bit of the result. A small body is placed
+/// on a core, beside it (beyond the exponential's reach and in the truncation ramp), between the
+/// cores and far from both, and the query with its true radius is compared with the query told
+/// nothing (an infinite radius: every region evaluated at every point).
+#[test]
+fn rigid_body_query_shortcuts_change_no_bit() {
+    let cores = [
+        CoreModel::lamb_oseen(GAMMA, 0.0002, 7.0),
+        CoreModel::Gaussian { core_radius_m: 0.9 },
+        CoreModel::BurnhamHallock { core_radius_m: 0.6 },
+        CoreModel::Rankine { core_radius_m: 1.1 },
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let pts: Vec<DVec3> = (0..70)
+        .map(|_| {
+            DVec3::new(
+                unit_uniform(&mut rng) - 0.5,
+                unit_uniform(&mut rng) - 0.5,
+                unit_uniform(&mut rng) - 0.5,
+            ) * 6.0
+        })
+        .collect();
+    let radius = pts.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let px: Vec<f64> = pts.iter().map(|p| p.x).collect();
+    let py: Vec<f64> = pts.iter().map(|p| p.y).collect();
+    let pz: Vec<f64> = pts.iter().map(|p| p.z).collect();
+    let n = pts.len();
+    let ned_from_body =
+        glam::DMat3::from_quat(glam::DQuat::from_euler(glam::EulerRot::ZYX, 0.3, 0.1, -0.4));
+    for core in cores {
+        for truncation in [None, Some(TRUNC)] {
+            let mut s = spec(truncation);
+            s.core = core;
+            let pair = VortexPair::new(s, DVec3::new(0.0, 0.0, -90.0), DVec3::X).unwrap();
+            let right = pair.core_ned_m(VortexSide::Right);
+            // Offsets to the right of the right core (east here), m.
+            for offset_m in [0.0, 3.0, 9.0, 14.0, 25.0, 40.0, -SPACING / 2.0, 200.0] {
+                let origin = right + DVec3::new(0.0, offset_m, 1.5);
+                let query = |r: f64| {
+                    let (mut ox, mut oy, mut oz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                    pair.wind_rigid_mps(
+                        origin,
+                        &ned_from_body,
+                        [&px, &py, &pz],
+                        r,
+                        [&mut ox, &mut oy, &mut oz],
+                    );
+                    (ox, oy, oz)
+                };
+                let (a, b) = (query(radius), query(f64::INFINITY));
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a.0), bits(&b.0), "{core:?} {truncation:?} {offset_m}");
+                assert_eq!(bits(&a.1), bits(&b.1), "{core:?} {truncation:?} {offset_m}");
+                assert_eq!(bits(&a.2), bits(&b.2), "{core:?} {truncation:?} {offset_m}");
+                for (i, p) in pts.iter().enumerate() {
+                    let ned = origin + ned_from_body * *p;
+                    let want = ned_from_body.transpose() * pair.velocity_at_ned_mps(ned);
+                    let got = DVec3::new(a.0[i], a.1[i], a.2[i]);
+                    assert!(
+                        (got - want).length() <= 1e-12 * (1.0 + want.length()),
+                        "{core:?} {truncation:?} {offset_m} point {i}: {got} vs {want}"
+                    );
+                }
+            }
         }
     }
 }
