@@ -11,7 +11,8 @@
 //! monitors the two vanes. Derivation: `docs/interaction.md`.
 
 use crate::atmosphere::{
-    Air, G0_MPS2, GAMMA_AIR, cas_from_impact_pressure_mps, pressure_altitude_m,
+    Air, G0_MPS2, GAMMA_AIR, cas_from_impact_pressure_mps, isentropic_pressure_ratio,
+    pressure_altitude_m,
 };
 use crate::config::AircraftDataError;
 use crate::params::{DEG, KT_MPS, Params, ft3};
@@ -351,7 +352,8 @@ impl AirData {
         let p_amb = air.pressure_pa + air.density_kgpm3 * G0_MPS2 * dz_down_m;
         let mach_p = u_p.length() / air.speed_of_sound_mps;
         let exponent = GAMMA_AIR / (GAMMA_AIR - 1.0);
-        let p_total = p_amb * (1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach_p * mach_p).powf(exponent);
+        let p_total =
+            p_amb * isentropic_pressure_ratio(1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach_p * mach_p);
         let cp = self.cfg.static_port_cp;
         let p_static = p_amb + cp * 0.5 * GAMMA_AIR * p_amb * mach_p * mach_p;
 

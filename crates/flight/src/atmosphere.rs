@@ -63,12 +63,26 @@ pub fn isa(altitude_m: f64) -> Air {
 pub fn pressure_altitude_m(pressure_pa: f64) -> f64 {
     let t_trop = T0_K + LAPSE_KPM * TROPOPAUSE_M;
     let exp_trop = -G0_MPS2 / (LAPSE_KPM * R_AIR_JPKGK);
-    let p11 = P0_PA * (t_trop / T0_K).powf(exp_trop);
-    if pressure_pa >= p11 {
-        (T0_K / LAPSE_KPM) * ((pressure_pa / P0_PA).powf(1.0 / exp_trop) - 1.0)
+    // The troposphere's law first (the air data computer's case every tick); the tropopause
+    // pressure is only needed above it.
+    let h_trop = (T0_K / LAPSE_KPM) * ((pressure_pa / P0_PA).powf(1.0 / exp_trop) - 1.0);
+    if h_trop <= TROPOPAUSE_M || h_trop.is_nan() {
+        h_trop
     } else {
+        let p11 = P0_PA * (t_trop / T0_K).powf(exp_trop);
         TROPOPAUSE_M - (R_AIR_JPKGK * t_trop / G0_MPS2) * (pressure_pa / p11).ln()
     }
+}
+
+/// `x^(gamma/(gamma-1))` for air: with gamma = 1.4 the exponent is 3.5, so `x^3 sqrt(x)`. The
+/// isentropic total-to-static pressure ratio for `x = 1 + (gamma-1)/2 M^2`, without a `pow`
+/// (the air data computer evaluates it every tick).
+pub fn isentropic_pressure_ratio(x: f64) -> f64 {
+    const _: () = assert!(
+        GAMMA_AIR == 1.4,
+        "isentropic_pressure_ratio assumes gamma = 1.4"
+    );
+    x * x * x * x.sqrt()
 }
 
 /// Calibrated airspeed (m/s) from impact pressure (Pa), subsonic (St Venant), as an airspeed
@@ -82,8 +96,7 @@ pub fn cas_from_impact_pressure_mps(qc_pa: f64) -> f64 {
 /// Impact pressure (Pa) the pitot tube sees at a true airspeed in given air (subsonic).
 pub fn impact_pressure_pa(tas_mps: f64, air: &Air) -> f64 {
     let mach = tas_mps / air.speed_of_sound_mps;
-    air.pressure_pa
-        * ((1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach * mach).powf(GAMMA_AIR / (GAMMA_AIR - 1.0)) - 1.0)
+    air.pressure_pa * (isentropic_pressure_ratio(1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach * mach) - 1.0)
 }
 
 /// True airspeed (m/s) that shows a calibrated airspeed (m/s) in given air (subsonic): the
@@ -92,7 +105,7 @@ pub fn tas_from_cas_mps(cas_mps: f64, air: &Air) -> f64 {
     let a0 = (GAMMA_AIR * R_AIR_JPKGK * T0_K).sqrt();
     let k = (GAMMA_AIR - 1.0) / 2.0;
     let e = GAMMA_AIR / (GAMMA_AIR - 1.0);
-    let qc = P0_PA * ((1.0 + k * (cas_mps / a0).powi(2)).powf(e) - 1.0);
+    let qc = P0_PA * (isentropic_pressure_ratio(1.0 + k * (cas_mps / a0).powi(2)) - 1.0);
     let mach = ((1.0 / k) * ((qc / air.pressure_pa + 1.0).powf(1.0 / e) - 1.0)).sqrt();
     mach * air.speed_of_sound_mps
 }

@@ -21,7 +21,7 @@ use crate::config::AircraftDataError;
 use crate::model::{InteractionInput, Loads, WakeInteraction};
 use crate::params::Params;
 use crate::strip::{
-    KernelScratch, Layout, Sections, atan2_fast, fuselage_force, ned_from_body_matrix,
+    KernelScratch, Layout, Part, Sections, atan2_fast, fuselage_force, ned_from_body_matrix,
     prandtl_glauert,
 };
 use crate::wind::WindField;
@@ -337,7 +337,7 @@ impl BoxModel {
         }
         sec.kernel(k);
         sec.differences(k);
-        let (f, m) = sec.increment(k, 0..sec.len());
+        let (f, m) = sec.increment(k, Part::All);
         self.coefficients_of(f + f_fus, m + m_fus)
     }
 

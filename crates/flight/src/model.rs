@@ -328,8 +328,16 @@ pub fn derivative(
     let qs = qbar * p.wing_area_m2;
     // Wind axes to body axes: drag along -V, side force along wind y, lift normal in the
     // symmetry plane.
-    let (sa, ca) = alpha.sin_cos();
-    let (sb, cb) = beta.sin_cos();
+    // sin and cos of alpha and beta from the velocity itself (no trigonometric call: this runs
+    // at every RK4 stage): alpha = atan2(w, u), beta = asin(s_b) with s_b as clamped above.
+    let uw = (air_vel_body.x * air_vel_body.x + air_vel_body.z * air_vel_body.z).sqrt();
+    let (sa, ca) = if uw > 0.0 {
+        (air_vel_body.z / uw, air_vel_body.x / uw)
+    } else {
+        (0.0, 1.0)
+    };
+    let sb = (air_vel_body.y / v).clamp(-1.0, 1.0);
+    let cb = (1.0 - sb * sb).max(0.0).sqrt();
     let d = -co.cd * qs;
     let y = co.cy * qs;
     let l = -co.cl * qs;

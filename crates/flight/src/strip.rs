@@ -484,6 +484,19 @@ fn range_sums(t: [&[f64]; 6]) -> [f64; 6] {
     even
 }
 
+/// Which elements `Sections::increment` sums.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Part {
+    Wing = 0,
+    HTail = 1,
+    VTail = 2,
+    All = 3,
+}
+
+/// Arrays of the strip loops are padded to a multiple of this (eight doubles: one AVX-512
+/// vector, two AVX2 ones).
+const PAD_LANES: usize = 8;
+
 /// One strip as the kernel sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Element {
@@ -497,13 +510,13 @@ struct Element {
     cd0: f64,
 }
 
-/// The strips as structure-of-arrays for the per-call kernel. Every per-entry array holds each
-/// strip twice, entries `0..n` for the flow without the wake and `n..2n` with it, so one
-/// branch-free loop over contiguous slices evaluates both and the compiler can vectorize it.
+/// The strips as structure-of-arrays for the per-call kernels. The two-flow arrays (`ny` to
+/// `cd0`) hold each strip twice, entries `0..p` for the flow without the wake and `p..2p` with
+/// it (`p = padded`), so one branch-free loop over contiguous slices evaluates both (the box
+/// model's path); the strip model's loop reads their first halves.
 #[derive(Debug, Clone)]
 pub(crate) struct Sections {
     elements: Vec<Element>,
-    n_stations: usize,
     ny: Vec<f64>,
     nz: Vec<f64>,
     area: Vec<f64>,
@@ -519,6 +532,11 @@ pub(crate) struct Sections {
     pz: Vec<f64>,
     /// The largest distance of a sample point from the c.g., m.
     radius_m: f64,
+    /// The elements of each `Part`.
+    parts: [Range<usize>; 4],
+    /// The strip count rounded up to whole vectors (`PAD_LANES`): the length of the per-strip
+    /// arrays, each half of the two-flow arrays, and at most the sample points' count.
+    padded: usize,
     /// Force points of the strips in body axes, structure-of-arrays, m.
     qx: Vec<f64>,
     qy: Vec<f64>,
@@ -559,20 +577,39 @@ impl Sections {
                 cd0: st.cd0,
             })
             .collect();
-        let twice = |f: &dyn Fn(&Element) -> f64| -> Vec<f64> {
-            elements.iter().chain(elements.iter()).map(f).collect()
+        // Padded with inert entries (zero area, a point at the c.g.) to whole vectors: the
+        // loops then run no scalar remainder.
+        let padded = elements.len().next_multiple_of(PAD_LANES);
+        let pad = padded - elements.len();
+        let once = |f: &dyn Fn(&Element) -> f64| -> Vec<f64> {
+            elements
+                .iter()
+                .map(f)
+                .chain(std::iter::repeat_n(0.0, pad))
+                .collect()
         };
-        let points: Vec<DVec3> = elements
+        let twice = |f: &dyn Fn(&Element) -> f64| -> Vec<f64> {
+            let mut v = once(f);
+            v.extend_from_within(..);
+            v
+        };
+        let mut points: Vec<DVec3> = elements
             .iter()
             .map(|e| e.control_point_body_m)
             .chain(layout.fuselage.iter().map(|f| f.point_body_m))
             .collect();
+        let n_points = points.len().next_multiple_of(PAD_LANES).max(padded);
+        points.resize(n_points, DVec3::ZERO);
+        let [wing, htail, vtail] = layout.surface_ranges();
+        let parts = [wing, htail, vtail, 0..elements.len()];
         Sections {
+            parts,
+            padded,
             radius_m: points.iter().map(|p| p.length()).fold(0.0, f64::max),
-            qx: elements.iter().map(|e| e.force_point_body_m.x).collect(),
-            qy: elements.iter().map(|e| e.force_point_body_m.y).collect(),
-            qz: elements.iter().map(|e| e.force_point_body_m.z).collect(),
-            slope0: elements.iter().map(|e| e.lift_slope_per_rad).collect(),
+            qx: once(&|e| e.force_point_body_m.x),
+            qy: once(&|e| e.force_point_body_m.y),
+            qz: once(&|e| e.force_point_body_m.z),
+            slope0: once(&|e| e.lift_slope_per_rad),
             px: points.iter().map(|p| p.x).collect(),
             py: points.iter().map(|p| p.y).collect(),
             pz: points.iter().map(|p| p.z).collect(),
@@ -583,13 +620,12 @@ impl Sections {
             cl_max: twice(&|e| e.cl_max),
             cd0: twice(&|e| e.cd0),
             elements,
-            n_stations: layout.fuselage.len(),
         }
     }
 
     /// Copy the strips' current `cl0` and `cl_max` (flaps) in place, allocating nothing.
     pub(crate) fn refresh(&mut self, layout: &Layout) {
-        let n = self.elements.len();
+        let n = self.padded;
         for (i, st) in layout.strips.iter().enumerate() {
             self.elements[i].cl0 = st.cl0;
             self.elements[i].cl_max = st.cl_max;
@@ -605,8 +641,8 @@ impl Sections {
     }
 
     pub(crate) fn scratch(&self) -> KernelScratch {
-        let m = 2 * self.elements.len();
-        let points = self.elements.len() + self.n_stations;
+        let m = 2 * self.padded;
+        let points = self.px.len();
         KernelScratch {
             wx: vec![0.0; points],
             wy: vec![0.0; points],
@@ -617,7 +653,7 @@ impl Sections {
             slope: vec![0.0; m],
             fx: vec![0.0; m],
             fn_: vec![0.0; m],
-            terms: std::array::from_fn(|_| vec![0.0; self.elements.len()]),
+            terms: std::array::from_fn(|_| vec![0.0; self.padded]),
         }
     }
 
@@ -625,7 +661,7 @@ impl Sections {
     /// with the wake.
     #[inline]
     pub(crate) fn set_flow(&self, k: &mut KernelScratch, e: usize, wake: bool, u: DVec3, pg: f64) {
-        let i = if wake { e + self.elements.len() } else { e };
+        let i = if wake { e + self.padded } else { e };
         k.ux[i] = u.x;
         k.uy[i] = u.y;
         k.uz[i] = u.z;
@@ -636,7 +672,7 @@ impl Sections {
     /// branches, so it vectorizes.
     #[inline(always)]
     pub(crate) fn kernel(&self, k: &mut KernelScratch) {
-        let m = 2 * self.elements.len();
+        let m = 2 * self.padded;
         let KernelScratch {
             ux,
             uy,
@@ -664,7 +700,8 @@ impl Sections {
     /// evaluations per strip, nothing stored in between.
     #[inline(always)]
     pub(crate) fn strip_differences(&self, k: &mut KernelScratch, v: DVec3, omega: DVec3, pg: f64) {
-        let n = self.elements.len();
+        // Over the padded length: the inert entries give zero terms, outside every sum.
+        let n = self.padded;
         let [t0, t1, t2, t3, t4, t5] = &mut k.terms;
         strip_differences_loop(
             v,
@@ -698,12 +735,12 @@ impl Sections {
     /// `k.terms` from the kernel's two evaluations of every element (the box model's path,
     /// which sets its flows one by one).
     pub(crate) fn differences(&self, k: &mut KernelScratch) {
-        let n = self.elements.len();
+        let (n, np) = (self.elements.len(), self.padded);
         let KernelScratch { fx, fn_, terms, .. } = k;
         for e in 0..n {
             let t = element_terms(
-                fx[n + e] - fx[e],
-                fn_[n + e] - fn_[e],
+                fx[np + e] - fx[e],
+                fn_[np + e] - fn_[e],
                 [self.ny[e], self.nz[e]],
                 [self.qx[e], self.qy[e], self.qz[e]],
             );
@@ -736,10 +773,11 @@ impl Sections {
         );
     }
 
-    /// Sum of `F(with) - F(without)` over elements `r`, and its moment about the c.g. (from
-    /// `k.terms`; see `range_sums` for the order of the sums).
+    /// Sum of `F(with) - F(without)` over the elements of `part`, and its moment about the
+    /// c.g. (from `k.terms`; see `range_sums` for the order of the sums).
     #[inline(always)]
-    pub(crate) fn increment(&self, k: &KernelScratch, r: Range<usize>) -> (DVec3, DVec3) {
+    pub(crate) fn increment(&self, k: &KernelScratch, part: Part) -> (DVec3, DVec3) {
+        let r = self.parts[part as usize].clone();
         let [a, b, c, d, e, f] = &k.terms;
         let [fx, fy, fz, mx, my, mz] = range_sums([
             &a[r.clone()],
@@ -768,6 +806,16 @@ impl Sections {
         );
         let f = DVec3::new(x, nn * n.y, nn * n.z);
         (f, el.force_point_body_m.cross(f))
+    }
+}
+
+/// Loads from a force and moment over half the density (no closure: it runs inside each
+/// instruction set's copy of the strip loads).
+#[inline(always)]
+fn scaled_loads((f, m): (DVec3, DVec3), half_rho: f64) -> Loads {
+    Loads {
+        force_body_n: f * half_rho,
+        moment_body_nm: m * half_rho,
     }
 }
 
@@ -1230,14 +1278,9 @@ impl StripModel {
         let sec = &self.sections;
         sec.strip_differences(k, v, w, pg);
         let half_rho = 0.5 * input.air.density_kgpm3;
-        let loads = |(f, m): (DVec3, DVec3)| Loads {
-            force_body_n: f * half_rho,
-            moment_body_nm: m * half_rho,
-        };
-        let [r_wing, r_htail, r_vtail] = self.layout.surface_ranges();
-        let wing = loads(sec.increment(k, r_wing));
-        let htail = loads(sec.increment(k, r_htail));
-        let vtail = loads(sec.increment(k, r_vtail));
+        let wing = scaled_loads(sec.increment(k, Part::Wing), half_rho);
+        let htail = scaled_loads(sec.increment(k, Part::HTail), half_rho);
+        let vtail = scaled_loads(sec.increment(k, Part::VTail), half_rho);
         let mut f_fus = DVec3::ZERO;
         let mut m_fus = DVec3::ZERO;
         for (i, st) in self.layout.fuselage.iter().enumerate() {
@@ -1247,7 +1290,7 @@ impl StripModel {
             f_fus += df;
             m_fus += st.point_body_m.cross(df);
         }
-        let fuselage = loads((f_fus, m_fus));
+        let fuselage = scaled_loads((f_fus, m_fus), half_rho);
         InteractionBreakdown {
             wing,
             htail,

@@ -1,4 +1,5 @@
-//! Steps the calm approach and a Table V encounter N ticks each (for `valgrind --tool=callgrind`).
+//! Steps the calm approach and a Table V encounter N ticks each (for `valgrind --tool=callgrind`,
+//! and timings: modes `calm`, `wake`, `wake_no_washout`, `freeze`, `passage`).
 use flight::AircraftData;
 use sim::{Scenario, Sim};
 
@@ -44,6 +45,9 @@ fn main() {
         ));
         s.initial.distance_to_threshold_m = 2400.0;
         s.encounter.as_mut().unwrap().psi_wv_deg = Some(0.0);
+        if which == "wake_no_washout" {
+            s.washout_data = None;
+        }
         let mut sim = Sim::new(s).unwrap();
         let trim = sim.trim_controls();
         while sim.encounter.core_distance_m(sim.aircraft.state.pos_ned_m) > 3.0
@@ -57,6 +61,10 @@ fn main() {
     let trim = sim.trim_controls();
     let t0 = std::time::Instant::now();
     let mut h = 0.0;
+    // Also the fastest batch of 1,000 steps: on a shared machine the mean carries the
+    // neighbours' load, the minimum much less of it.
+    let mut batch = std::time::Instant::now();
+    let mut best_batch_s = f64::INFINITY;
     for i in 0..n {
         if let Some(saved) = &saved
             && i % 200 == 199
@@ -65,11 +73,16 @@ fn main() {
             sim.encounter = saved.1.clone();
         }
         h += sim.step(&trim).out.h_m;
+        if i % 1000 == 999 {
+            best_batch_s = best_batch_s.min(batch.elapsed().as_secs_f64());
+            batch = std::time::Instant::now();
+        }
     }
     let el = t0.elapsed().as_secs_f64();
     println!(
-        "{which}: {n} steps, {:.2} us/step (checksum {h:.3})",
-        el / n as f64 * 1e6
+        "{which}: {n} steps, {:.2} us/step, fastest 1000-step batch {:.2} us/step (checksum {h:.3})",
+        el / n as f64 * 1e6,
+        best_batch_s / 1000.0 * 1e6
     );
 }
 

@@ -486,7 +486,7 @@ impl VortexPair {
         let (r, d) = (right_b, down_b);
         // In chunks on the stack: cross-plane coordinates, then each vortex's rotation rate,
         // then the sum rotated to body axes.
-        const CHUNK: usize = 64;
+        const CHUNK: usize = 32;
         let mut start = 0;
         while start < n {
             let m = (n - start).min(CHUNK);
