@@ -206,9 +206,11 @@ pub struct AirDataOutput {
     pub beta_from_vanes: bool,
 }
 
-/// Number of fixed-point passes of the static source error correction: the error shrinks by
-/// about |Cp| per pass, so 6 passes leave < 1e-9 Pa for |Cp| < 0.05.
-const SSEC_PASSES: usize = 6;
+/// Newton steps of the static source error correction, from the uncorrected static pressure:
+/// its error is about |Cp| q, and each step squares the relative error, so three steps reach
+/// rounding for any |Cp| < 0.2 (six fixed-point passes, the earlier method, left 1e-9 Pa and
+/// cost twice the `pow` calls).
+const SSEC_NEWTON_STEPS: usize = 3;
 
 /// The air data system of one aircraft, with its filter and monitor state.
 #[derive(Debug, Clone)]
@@ -362,10 +364,21 @@ impl AirData {
             let ratio = (p_total / p).max(1.0);
             (2.0 / (GAMMA_AIR - 1.0) * (ratio.powf(1.0 / exponent) - 1.0)).sqrt()
         };
+        // Solve g(p) = p - p_s + Cp (gamma/2) p M(p)^2 = 0, M^2 = 2/(gamma-1) (R^a - 1),
+        // R = p_t/p, a = 1/exponent; d(p M^2)/dp = M^2 - 2/(gamma-1) a R^a.
         let mut p_est = p_static;
-        for _ in 0..SSEC_PASSES {
-            let m = mach_from(p_est);
-            p_est = p_static - cp * 0.5 * GAMMA_AIR * p_est * m * m;
+        for _ in 0..SSEC_NEWTON_STEPS {
+            let ratio = p_total / p_est;
+            let (m2, dpm2) = if ratio > 1.0 {
+                let ra = ratio.powf(1.0 / exponent);
+                let m2 = 2.0 / (GAMMA_AIR - 1.0) * (ra - 1.0);
+                (m2, m2 - 2.0 / (GAMMA_AIR - 1.0) / exponent * ra)
+            } else {
+                (0.0, 0.0)
+            };
+            let g = p_est - p_static + cp * 0.5 * GAMMA_AIR * p_est * m2;
+            let dg = 1.0 + cp * 0.5 * GAMMA_AIR * dpm2;
+            p_est -= g / dg;
         }
         let mach_ind = mach_from(p_est);
         let tas_ind = mach_ind * air.speed_of_sound_mps;

@@ -354,3 +354,40 @@ fn degenerate_inputs_never_panic() {
     inp.dt_s = f64::NAN;
     let _ = ad.update(&inp);
 }
+
+/// The static source error correction solves its equation, not just nearly: with position
+/// errors from none to five times the shipped one, the calm-air indications (true airspeed,
+/// indicated airspeed, altitude) are those without a position error, to rounding.
+#[test]
+fn static_source_error_correction_converges_for_large_position_errors() {
+    let data: AircraftData =
+        toml::from_str(include_str!("../../../config/aircraft/learjet23.toml")).unwrap();
+    let fly = |cp: f64| {
+        let mut d = data.clone();
+        d.air_data.static_port_cp = cp;
+        let p = Params::new(d).expect("valid");
+        let mut ad = AirData::new(&p).unwrap();
+        ad.update(&input(300.0, vel(75.0, 0.03, 0.0), DVec3::ZERO, None))
+    };
+    let exact = fly(0.0);
+    assert!((exact.tas_ind_mps - 75.0).abs() < 1e-9, "{exact:?}");
+    for cp in [-0.02, -0.1, 0.08] {
+        let out = fly(cp);
+        assert!(
+            out.static_pressure_pa != exact.static_pressure_pa,
+            "Cp {cp} has no effect"
+        );
+        assert!(
+            (out.tas_ind_mps - exact.tas_ind_mps).abs() < 1e-9,
+            "Cp {cp}: {out:?}"
+        );
+        assert!(
+            (out.ias_ind_kt - exact.ias_ind_kt).abs() < 1e-9,
+            "Cp {cp}: {out:?}"
+        );
+        assert!(
+            (out.altitude_ind_m - exact.altitude_ind_m).abs() < 1e-6,
+            "Cp {cp}: {out:?}"
+        );
+    }
+}
