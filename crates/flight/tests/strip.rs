@@ -687,3 +687,40 @@ fn non_finite_state_never_panics() {
     let _ = strip.increments(&input, &field);
     let _ = boxes.increments(&input, &field);
 }
+
+/// The box model's batched kernel (flows set one by one, both flows of every element in one
+/// padded loop, sums in a fixed order) gives the same increment as evaluating each box's
+/// coefficients on its own from its local angles and Mach numbers, `sum C_box(new) - C_box(ref)`.
+#[test]
+fn box_kernel_increment_equals_the_per_box_sum() {
+    let p = params(learjet_data());
+    let boxes = BoxModel::new(&p).unwrap();
+    let field = Vortices::pair(0.8, -300.5, 25.6, 139.4, 1.0);
+    let mut input = level_input(62.0);
+    input.ned_from_body = DQuat::from_euler(glam::EulerRot::ZYX, 0.05, 0.07, -0.2);
+    input.omega_body_radps = DVec3::new(-0.3, 0.02, 0.04);
+    input.air_vel_body_mps = DVec3::new(61.0, 0.5, 4.3);
+    let got = boxes.coefficient_increment(&input, &field);
+    let flows = boxes.local_flow(&input, &field);
+    let mut want = flight::boxes::BoxCoefficients::default();
+    for (b, f) in boxes.boxes().iter().zip(flows) {
+        want += boxes.box_coefficients(b.kind, f.alpha_rad, f.beta_rad, f.mach)
+            - boxes.box_coefficients(b.kind, f.alpha_ref_rad, f.beta_ref_rad, f.mach_ref);
+    }
+    assert!(
+        got.cl_roll.abs() > 1e-3,
+        "the field should roll the aircraft: {got:?}"
+    );
+    for (g, w) in [
+        (got.cx, want.cx),
+        (got.cy, want.cy),
+        (got.cz, want.cz),
+        (got.cl_roll, want.cl_roll),
+        (got.cm, want.cm),
+        (got.cn, want.cn),
+    ] {
+        // The per-box path goes through `local_flow`'s angles (`atan2_fast`, 2e-7 rad) and back
+        // to a direction, so it agrees to about 1e-7; a wrong element or flow would be O(0.01).
+        assert!((g - w).abs() < 1e-6, "{got:?} vs {want:?}");
+    }
+}

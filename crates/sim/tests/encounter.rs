@@ -1,28 +1,13 @@
 //! Wake encounters through the whole simulation: target-point repositioning with a real
 //! aircraft, the Table V encounter's response, the seed 000 case, determinism with turbulence.
 
-use flight::{AircraftData, PilotControls};
+use flight::PilotControls;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use sim::{Scenario, Sim};
 
-fn resolved(text: &str) -> Scenario {
-    let mut sc = Scenario::from_toml(text, "scenario").unwrap();
-    let data: AircraftData =
-        toml::from_str(include_str!("../../../config/aircraft/learjet23.toml")).unwrap();
-    sc.aircraft_data = Some(data);
-    sc.generators =
-        Some(toml::from_str(include_str!("../../../config/wake/generators.toml")).unwrap());
-    sc.turbulence_table4 =
-        Some(toml::from_str(include_str!("../../../config/turbulence/table4.toml")).unwrap());
-    sc.turbulence_dryden =
-        Some(toml::from_str(include_str!("../../../config/turbulence/dryden.toml")).unwrap());
-    sc.washout_data = Some(
-        washout::S01Config::from_toml_str(include_str!("../../../config/washout/s01.toml"))
-            .unwrap(),
-    );
-    sc
-}
+mod common;
+use common::resolved;
 
 const TABLE5: &str = include_str!("../../../config/scenarios/table5-g1500-r15-300ft.toml");
 const SEED000: &str = include_str!("../../../config/scenarios/seed000-trailing.toml");

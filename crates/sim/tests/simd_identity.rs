@@ -4,27 +4,11 @@
 //!
 //! One test in its own binary: it switches a process-wide setting, which no other test sees.
 
-use flight::AircraftData;
 use sim::scenario::InteractionModel;
 use sim::{Scenario, Sim};
 
-fn resolved(text: &str) -> Scenario {
-    let mut sc = Scenario::from_toml(text, "scenario").unwrap();
-    let data: AircraftData =
-        toml::from_str(include_str!("../../../config/aircraft/learjet23.toml")).unwrap();
-    sc.aircraft_data = Some(data);
-    sc.generators =
-        Some(toml::from_str(include_str!("../../../config/wake/generators.toml")).unwrap());
-    sc.turbulence_table4 =
-        Some(toml::from_str(include_str!("../../../config/turbulence/table4.toml")).unwrap());
-    sc.turbulence_dryden =
-        Some(toml::from_str(include_str!("../../../config/turbulence/dryden.toml")).unwrap());
-    sc.washout_data = Some(
-        washout::S01Config::from_toml_str(include_str!("../../../config/washout/s01.toml"))
-            .unwrap(),
-    );
-    sc
-}
+mod common;
+use common::resolved;
 
 /// Every tick's outputs, as text (Rust prints each f64 so that it reads back to the same bits).
 fn fly(sc: &Scenario, ticks: u64) -> Vec<String> {

@@ -72,6 +72,44 @@ fn bench_field(c: &mut Criterion) {
     c.bench_function("truncated_pair_60_points_all_outside_field", |b| {
         b.iter(|| truncated.wind_ned_mps(black_box(&far), black_box(&mut out)))
     });
+    // The strip model's query: the same 60 points (padded to 64) as body-axes offsets from the
+    // c.g., answered in body axes, on the detected instruction set and on the baseline one.
+    let cg = core + truncated.frame().right_ned * 1.5;
+    let rel: Vec<DVec3> = near
+        .iter()
+        .map(|p| *p - cg)
+        .chain(std::iter::repeat_n(DVec3::ZERO, 4))
+        .collect();
+    let ned_from_body = glam::DMat3::IDENTITY;
+    let (px, py, pz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+        rel.iter().map(|p| p.x).collect(),
+        rel.iter().map(|p| p.y).collect(),
+        rel.iter().map(|p| p.z).collect(),
+    );
+    let radius = rel.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let (mut ox, mut oy, mut oz) = (vec![0.0; 64], vec![0.0; 64], vec![0.0; 64]);
+    c.bench_function("rigid_body_query_64_points_at_core", |b| {
+        b.iter(|| {
+            truncated.wind_rigid_mps(
+                black_box(cg),
+                &ned_from_body,
+                [&px, &py, &pz],
+                radius,
+                [&mut ox, &mut oy, &mut oz],
+            )
+        })
+    });
+    c.bench_function("rigid_body_query_64_points_at_core_baseline_isa", |b| {
+        b.iter(|| {
+            truncated.wind_rigid_mps_baseline(
+                black_box(cg),
+                &ned_from_body,
+                [&px, &py, &pz],
+                radius,
+                [&mut ox, &mut oy, &mut oz],
+            )
+        })
+    });
     let cg_far = core + truncated.frame().right_ned * 120.0;
     c.bench_function("far_field_early_out_bounding_test", |b| {
         b.iter(|| black_box(truncated.reaches(black_box(cg_far), black_box(6.0))))
