@@ -77,10 +77,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .sum();
     let n = text.lines().count() - 1;
     println!(
-        "{} runs ({} flown) in {wall:.2} s with {jobs} jobs: {:.1} runs/s",
+        "{} runs ({} flown) in {wall:.2} s with {jobs} jobs: {:.1} runs/s (hot loops on {})",
         n,
         rep.flown,
-        rep.flown as f64 / wall
+        rep.flown as f64 / wall,
+        simd_dispatch::isa_name()
     );
     println!(
         "simulated {sim_s:.0} s ({:.1} s per run), {:.2} us per simulated tick per job",

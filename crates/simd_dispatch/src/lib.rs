@@ -50,7 +50,8 @@ pub fn set_baseline_only(on: bool) {
     BASELINE_ONLY.store(on, Ordering::Relaxed);
 }
 
-/// The instruction set `run` uses now: "avx512", "avx2" or "baseline".
+/// The instruction set `run` uses now: "avx512", "avx2" or "baseline" on x86-64 ("native" on
+/// other targets, where the choice is pulp's).
 pub fn isa_name() -> &'static str {
     if BASELINE_ONLY.load(Ordering::Relaxed) {
         return "baseline";
@@ -58,15 +59,19 @@ pub fn isa_name() -> &'static str {
     isa_of(detected())
 }
 
+#[cfg(target_arch = "x86_64")]
 #[allow(unreachable_patterns)]
 fn isa_of(arch: pulp::Arch) -> &'static str {
     match arch {
-        #[cfg(target_arch = "x86_64")]
         pulp::Arch::V4(_) => "avx512",
-        #[cfg(target_arch = "x86_64")]
         pulp::Arch::V3(_) => "avx2",
         _ => "baseline",
     }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn isa_of(_arch: pulp::Arch) -> &'static str {
+    "native"
 }
 
 #[cfg(test)]
@@ -120,6 +125,6 @@ mod tests {
 
     #[test]
     fn the_instruction_set_is_named() {
-        assert!(["avx512", "avx2", "baseline"].contains(&isa_name()));
+        assert!(["avx512", "avx2", "baseline", "native"].contains(&isa_name()));
     }
 }
