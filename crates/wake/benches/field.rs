@@ -88,28 +88,24 @@ fn bench_field(c: &mut Criterion) {
     );
     let radius = rel.iter().map(|p| p.length()).fold(0.0, f64::max);
     let (mut ox, mut oy, mut oz) = (vec![0.0; 64], vec![0.0; 64], vec![0.0; 64]);
-    c.bench_function("rigid_body_query_64_points_at_core", |b| {
-        b.iter(|| {
-            truncated.wind_rigid_mps(
-                black_box(cg),
-                &ned_from_body,
-                [&px, &py, &pz],
-                radius,
-                [&mut ox, &mut oy, &mut oz],
-            )
-        })
-    });
-    c.bench_function("rigid_body_query_64_points_at_core_baseline_isa", |b| {
-        b.iter(|| {
-            truncated.wind_rigid_mps_baseline(
-                black_box(cg),
-                &ned_from_body,
-                [&px, &py, &pz],
-                radius,
-                [&mut ox, &mut oy, &mut oz],
-            )
-        })
-    });
+    for (name, baseline) in [
+        ("rigid_body_query_64_points_at_core", false),
+        ("rigid_body_query_64_points_at_core_baseline_isa", true),
+    ] {
+        simd_dispatch::set_baseline_only(baseline);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                truncated.wind_rigid_mps(
+                    black_box(cg),
+                    &ned_from_body,
+                    [&px, &py, &pz],
+                    radius,
+                    [&mut ox, &mut oy, &mut oz],
+                )
+            })
+        });
+    }
+    simd_dispatch::set_baseline_only(false);
     let cg_far = core + truncated.frame().right_ned * 120.0;
     c.bench_function("far_field_early_out_bounding_test", |b| {
         b.iter(|| black_box(truncated.reaches(black_box(cg_far), black_box(6.0))))

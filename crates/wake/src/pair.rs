@@ -400,8 +400,8 @@ impl VortexPair {
     /// same points in cross-plane coordinates. Entries of the outputs beyond the shortest input
     /// are set to zero.
     ///
-    /// Runs with the widest vector instruction set the CPU has (`simd_dispatch`), with the same
-    /// bits as the baseline build.
+    /// Runs with the widest vector instruction set the CPU has (`simd_dispatch`; its
+    /// `set_baseline_only` selects the baseline copy), with the same bits as the baseline.
     pub fn wind_rigid_mps(
         &self,
         origin_ned_m: DVec3,
@@ -411,26 +411,6 @@ impl VortexPair {
         out_body_mps: [&mut [f64]; 3],
     ) {
         simd_dispatch::run(RigidQuery {
-            pair: self,
-            origin_ned_m,
-            ned_from_body,
-            points_body_m,
-            points_radius_m,
-            out_body_mps,
-        });
-    }
-
-    /// `wind_rigid_mps` compiled for the baseline instruction set only: the reference the
-    /// dispatched query must match bit for bit.
-    pub fn wind_rigid_mps_baseline(
-        &self,
-        origin_ned_m: DVec3,
-        ned_from_body: &DMat3,
-        points_body_m: [&[f64]; 3],
-        points_radius_m: f64,
-        out_body_mps: [&mut [f64]; 3],
-    ) {
-        simd_dispatch::run_baseline(RigidQuery {
             pair: self,
             origin_ned_m,
             ned_from_body,
