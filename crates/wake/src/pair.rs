@@ -395,10 +395,11 @@ impl VortexPair {
     /// (the strip model's query at every RK4 stage). Only the two cross-plane coordinates of each
     /// point are needed. Every point must lie within `points_radius_m` of the origin (an upper
     /// bound; `f64::INFINITY` when unknown): a vortex that cannot reach that sphere is skipped,
-    /// and one too far for its exponential to matter is evaluated without it. The loops are
-    /// branch-free so that they vectorize. Bit for bit equal to `velocity_at_ned_mps` of the
-    /// same points in cross-plane coordinates. Entries of the outputs beyond the shortest input
-    /// are set to zero.
+    /// and one too far for its exponential to matter is evaluated without it; neither changes a
+    /// bit of the result. The loops are branch-free so that they vectorize; per vortex they do
+    /// the arithmetic of `velocity_at_ned_mps` (the profile's `shape_of`), so the two agree to
+    /// rounding of the points' coordinates. Entries of the outputs beyond the shortest input are
+    /// set to zero.
     ///
     /// Runs with the widest vector instruction set the CPU has (`simd_dispatch`; its
     /// `set_baseline_only` selects the baseline copy), with the same bits as the baseline.
