@@ -49,15 +49,14 @@ fn start_xvfb() -> (Xvfb, String) {
     (Xvfb(child), format!(":{n}"))
 }
 
+/// A wheel and column doublet (the inputs file both piloted flights replay).
+const DOUBLET_CSV: &str = "t_s,wheel,column\n0,0,0\n0.5,0.3,0.05\n1.0,-0.3,-0.05\n1.5,0,0\n";
+
 #[test]
 fn piloted_flight_under_xvfb_replays_byte_identically_and_renders() {
     let d = tempfile::tempdir().unwrap();
     let (_x, display) = start_xvfb();
-    fs::write(
-        d.path().join("doublet.csv"),
-        "t_s,wheel,column\n0,0,0\n0.5,0.3,0.05\n1.0,-0.3,-0.05\n1.5,0,0\n",
-    )
-    .unwrap();
+    fs::write(d.path().join("doublet.csv"), DOUBLET_CSV).unwrap();
     let o = Command::new(wakesim_bin())
         .args([
             "fly",
@@ -137,11 +136,7 @@ fn piloted_flight_under_xvfb_replays_byte_identically_and_renders() {
 fn reset_restarts_the_flight_and_both_recordings_replay_byte_identically() {
     let d = tempfile::tempdir().unwrap();
     let (_x, display) = start_xvfb();
-    fs::write(
-        d.path().join("doublet.csv"),
-        "t_s,wheel,column\n0,0,0\n0.5,0.3,0.05\n1.0,-0.3,-0.05\n1.5,0,0\n",
-    )
-    .unwrap();
+    fs::write(d.path().join("doublet.csv"), DOUBLET_CSV).unwrap();
     // The first flight is reset after 1 s; the second flies its 2 s and ends the session.
     let o = Command::new(wakesim_bin())
         .args([

@@ -668,9 +668,8 @@ impl Sections {
         k.slope[i] = self.elements[e].lift_slope_per_rad * pg;
     }
 
-    /// Evaluate every entry. One straight loop over equal-length slices: no bounds checks, no
-    /// branches, so it vectorizes.
-    #[inline(always)]
+    /// Evaluate every entry (the box model's path). One straight loop over equal-length slices:
+    /// no bounds checks, no branches, so it vectorizes.
     pub(crate) fn kernel(&self, k: &mut KernelScratch) {
         let m = 2 * self.padded;
         let KernelScratch {

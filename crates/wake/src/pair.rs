@@ -421,16 +421,18 @@ impl VortexPair {
         });
     }
 
-    /// The body of `wind_rigid_mps`, inlined into each instruction set's copy.
+    /// The body of `wind_rigid_mps` (its arguments in `q`), inlined into each instruction
+    /// set's copy.
     #[inline(always)]
-    fn rigid_batch(
-        &self,
-        origin_ned_m: DVec3,
-        ned_from_body: &DMat3,
-        points_body_m: [&[f64]; 3],
-        points_radius_m: f64,
-        out_body_mps: [&mut [f64]; 3],
-    ) {
+    fn rigid_batch(&self, q: RigidQuery<'_>) {
+        let RigidQuery {
+            origin_ned_m,
+            ned_from_body,
+            points_body_m,
+            points_radius_m,
+            out_body_mps,
+            ..
+        } = q;
         let [px, py, pz] = points_body_m;
         let [ox, oy, oz] = out_body_mps;
         let n = px
@@ -546,13 +548,7 @@ impl simd_dispatch::WithSimd for RigidQuery<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: simd_dispatch::Simd>(self, _simd: S) {
-        self.pair.rigid_batch(
-            self.origin_ned_m,
-            self.ned_from_body,
-            self.points_body_m,
-            self.points_radius_m,
-            self.out_body_mps,
-        );
+        self.pair.rigid_batch(self);
     }
 }
 

@@ -401,33 +401,48 @@ impl VortexProfile {
     ) {
         let kind = self.shape_kernel();
         let trunc = ramp && self.truncation.is_some();
-        // One inlined copy of the loop per case, each with its case constant.
-        match (band, kind, trunc) {
-            (Band::Zero, ..) => om.fill(0.0),
-            (Band::NoExp, ShapeKernel::Exp, true) => {
-                self.shape_loop::<false, true>(ShapeKernel::Exp, yc, scale, y, z, om)
+        // One inlined copy of the loop per case, each with its case constant; only the
+        // exponential cores have a band without the exponential.
+        match (band, kind) {
+            (Band::Zero, _) => om.fill(0.0),
+            (Band::NoExp, ShapeKernel::Exp) => {
+                self.shape_loop_trunc::<false>(trunc, ShapeKernel::Exp, yc, scale, y, z, om)
             }
-            (Band::NoExp, ShapeKernel::Exp, false) => {
-                self.shape_loop::<false, false>(ShapeKernel::Exp, yc, scale, y, z, om)
+            (_, ShapeKernel::Exp) => {
+                self.shape_loop_trunc::<true>(trunc, ShapeKernel::Exp, yc, scale, y, z, om)
             }
-            (_, ShapeKernel::Exp, true) => {
-                self.shape_loop::<true, true>(ShapeKernel::Exp, yc, scale, y, z, om)
+            (_, ShapeKernel::BurnhamHallock) => self.shape_loop_trunc::<false>(
+                trunc,
+                ShapeKernel::BurnhamHallock,
+                yc,
+                scale,
+                y,
+                z,
+                om,
+            ),
+            (_, ShapeKernel::Rankine) => {
+                self.shape_loop_trunc::<false>(trunc, ShapeKernel::Rankine, yc, scale, y, z, om)
             }
-            (_, ShapeKernel::Exp, false) => {
-                self.shape_loop::<true, false>(ShapeKernel::Exp, yc, scale, y, z, om)
-            }
-            (_, ShapeKernel::BurnhamHallock, true) => {
-                self.shape_loop::<false, true>(ShapeKernel::BurnhamHallock, yc, scale, y, z, om)
-            }
-            (_, ShapeKernel::BurnhamHallock, false) => {
-                self.shape_loop::<false, false>(ShapeKernel::BurnhamHallock, yc, scale, y, z, om)
-            }
-            (_, ShapeKernel::Rankine, true) => {
-                self.shape_loop::<false, true>(ShapeKernel::Rankine, yc, scale, y, z, om)
-            }
-            (_, ShapeKernel::Rankine, false) => {
-                self.shape_loop::<false, false>(ShapeKernel::Rankine, yc, scale, y, z, om)
-            }
+        }
+    }
+
+    /// `shape_loop` with the truncation made a constant.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn shape_loop_trunc<const EXP: bool>(
+        &self,
+        trunc: bool,
+        kind: ShapeKernel,
+        yc: f64,
+        scale: f64,
+        y: &[f64],
+        z: &[f64],
+        om: &mut [f64],
+    ) {
+        if trunc {
+            self.shape_loop::<EXP, true>(kind, yc, scale, y, z, om)
+        } else {
+            self.shape_loop::<EXP, false>(kind, yc, scale, y, z, om)
         }
     }
 

@@ -859,14 +859,6 @@ mod tests {
         }
     }
 
-    fn flies(step: Step) -> FlightSpec {
-        match step {
-            Step::Fly(s) => *s,
-            Step::Wait(m) => panic!("waits: {m}"),
-            Step::End => panic!("ends"),
-        }
-    }
-
     #[test]
     fn a_run_is_reset_into_a_side_dir_then_done_and_the_campaign_ends_with_its_thread() {
         let (tx, rx) = unbounded();
@@ -881,7 +873,7 @@ mod tests {
         assert!(matches!(d.next().unwrap(), Step::Wait(m) if m.contains("press Enter")));
         tx.send(ToCockpit::Fly(Box::new(request(&run_dir, reply))))
             .unwrap();
-        let s = flies(d.next().unwrap());
+        let s = d.next().unwrap().into_flight();
         assert_eq!(s.dir, run_dir);
         assert!(s.ifr, "the plan's rules set the view");
         assert_eq!(s.label, "run 3 of 8 (IFR)");
@@ -899,7 +891,7 @@ mod tests {
         );
         // A reset flies the same run again and tells the campaign thread nothing yet.
         d.flight_ended(EndedBy::Reset).unwrap();
-        let again = flies(d.next().unwrap());
+        let again = d.next().unwrap().into_flight();
         assert_eq!((again.dir, again.text), (s.dir, s.text));
         assert!(answer.try_recv().is_err());
         // Next run: the run is done, the window asks for the questionnaire.
@@ -912,7 +904,7 @@ mod tests {
         let (reply, answer) = bounded(1);
         tx.send(ToCockpit::Fly(Box::new(request(&run_dir, reply))))
             .unwrap();
-        flies(d.next().unwrap());
+        d.next().unwrap().into_flight();
         d.flight_ended(EndedBy::Quit).unwrap();
         assert_eq!(answer.try_recv().unwrap().unwrap(), RunEnd::Quit);
         assert!(matches!(d.next().unwrap(), Step::End));

@@ -193,6 +193,18 @@ pub enum Step {
     End,
 }
 
+#[cfg(test)]
+impl Step {
+    /// The flight of a `Fly` step; tests of directors call it where a flight must come next.
+    pub(crate) fn into_flight(self) -> FlightSpec {
+        match self {
+            Step::Fly(s) => *s,
+            Step::Wait(m) => panic!("waits: {m}"),
+            Step::End => panic!("ends"),
+        }
+    }
+}
+
 /// Decides what a window session flies.
 pub trait Director {
     /// A flight ended; its directory is complete.
@@ -932,20 +944,12 @@ mod tests {
         }
     }
 
-    fn fly_spec(step: Step) -> FlightSpec {
-        match step {
-            Step::Fly(s) => *s,
-            Step::Wait(m) => panic!("waits: {m}"),
-            Step::End => panic!("ends"),
-        }
-    }
-
     #[test]
     fn plain_session_flies_again_after_reset_and_next_run_into_numbered_dirs() {
         let base = tempfile_dir();
         let rec = base.join("rec");
         let mut d = director(rec.to_str().unwrap(), Some(200));
-        let s1 = fly_spec(d.next().unwrap());
+        let s1 = d.next().unwrap().into_flight();
         assert_eq!(
             (s1.dir.clone(), s1.label.as_str()),
             (rec.clone(), "flight 1")
@@ -956,7 +960,7 @@ mod tests {
             "the scripted reset is the first flight's"
         );
         d.flight_ended(EndedBy::Reset).unwrap();
-        let s2 = fly_spec(d.next().unwrap());
+        let s2 = d.next().unwrap().into_flight();
         assert_eq!(s2.dir, base.join("rec-2"));
         assert_eq!(s2.label, "flight 2");
         assert_eq!(s2.reset_at_tick, None);
@@ -965,7 +969,7 @@ mod tests {
             "the same scenario from the same trimmed state"
         );
         d.flight_ended(EndedBy::NextRun).unwrap();
-        let s3 = fly_spec(d.next().unwrap());
+        let s3 = d.next().unwrap().into_flight();
         assert_eq!(s3.dir, base.join("rec-3"));
         d.flight_ended(EndedBy::Quit).unwrap();
         assert!(matches!(d.next().unwrap(), Step::End));
@@ -977,7 +981,7 @@ mod tests {
         std::fs::create_dir_all(base.join("rec-2")).unwrap();
         std::fs::write(base.join("rec-2/x"), "x").unwrap();
         let mut d = director(base.join("rec").to_str().unwrap(), None);
-        fly_spec(d.next().unwrap());
+        d.next().unwrap().into_flight();
         d.flight_ended(EndedBy::Reset).unwrap();
         let e = d.next().err().expect("rec-2 is taken").to_string();
         assert!(e.contains("rec-2") && e.contains("--record"), "{e}");
