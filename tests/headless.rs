@@ -41,6 +41,63 @@ fn default_run_writes_a_complete_run_directory_and_replays_byte_identically() {
 }
 
 #[test]
+fn parquet_time_series_hold_the_csv_rows_and_replay_byte_identically() {
+    let d = tmp();
+    let args = [
+        "run",
+        "--scenario",
+        "table5-g1500-r15-300ft",
+        "--duration-s",
+        "4",
+        "--parquet",
+        "--out",
+        "a",
+    ];
+    let o = wakesim(d.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wakesim(d.path(), &["replay", "a", "--parquet", "--out", "b"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["timeseries.parquet", "motion.parquet"] {
+        let a = fs::read(d.path().join("a").join(f)).unwrap();
+        assert!(
+            a == fs::read(d.path().join("b").join(f)).unwrap(),
+            "{f} differs"
+        );
+        assert!(!d.path().join("a").join(format!("{f}.partial")).exists());
+    }
+    for (pq, csv) in [
+        ("timeseries.parquet", "timeseries.csv"),
+        ("motion.parquet", "motion.csv"),
+    ] {
+        let t = columnar::read_table(&d.path().join("a").join(pq)).unwrap();
+        let text = fs::read_to_string(d.path().join("a").join(csv)).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let names: Vec<&str> = t.columns.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, header, "{pq}");
+        let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+        assert!(rows.len() > 100, "{csv}: {} rows", rows.len());
+        assert_eq!(t.rows(), rows.len(), "{pq}");
+        for (k, c) in t.columns.iter().enumerate() {
+            let columnar::Values::F64(v) = &c.values else {
+                panic!("{pq}: {} is not a float column", c.name)
+            };
+            for (i, r) in rows.iter().enumerate() {
+                let x: f64 = r[k].parse().unwrap();
+                // A quantity that does not apply (inf in the CSV) is null in Parquet.
+                let want = x.is_finite().then_some(x.to_bits());
+                assert_eq!(v[i].map(f64::to_bits), want, "{pq} {} row {i}", c.name);
+            }
+            assert_eq!(c.unit.as_deref(), Some(columnar::unit_of(&c.name)));
+        }
+    }
+    let t = columnar::read_table(&d.path().join("a/timeseries.parquet")).unwrap();
+    assert_eq!(t.column("p_radps").unwrap().unit.as_deref(), Some("rad/s"));
+    assert_eq!(t.column("nz_g").unwrap().unit.as_deref(), Some("g0"));
+    assert!(t.file_metadata.contains("wakesim timeseries"));
+}
+
+#[test]
 fn two_runs_with_the_same_seed_are_byte_identical() {
     let d = tmp();
     for out in ["x", "y"] {

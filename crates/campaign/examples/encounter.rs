@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         col("phi_rad"),
         col("p_radps"),
         col("core_dist_m"),
-        col("wake_l_nm"),
+        col("wake_l_n_m"),
         col("gs_dev_dots"),
         col("loc_dev_dots"),
         col("aileron_rad"),

@@ -38,6 +38,8 @@ pub enum CampaignError {
     #[error(transparent)]
     RunDir(#[from] rundir::RunDirError),
     #[error(transparent)]
+    Parquet(#[from] columnar::ColumnarError),
+    #[error(transparent)]
     Scenario(#[from] sim::ScenarioError),
     #[error(transparent)]
     Preset(#[from] sim::presets::PresetError),

@@ -81,9 +81,9 @@ pub fn metrics_from_timeseries(
         col("core_dist_m")?,
         col("phi_rad")?,
         col("p_radps")?,
-        col("wake_l_nm")?,
-        col("wake_m_nm")?,
-        col("wake_n_nm")?,
+        col("wake_l_n_m")?,
+        col("wake_m_n_m")?,
+        col("wake_n_n_m")?,
         col("wake_fx_n")?,
         col("wake_fy_n")?,
         col("wake_fz_n")?,
@@ -111,7 +111,7 @@ pub fn metrics_from_timeseries(
         }
         let mut v = [0.0; 14];
         for (k, &j) in idx.iter().enumerate() {
-            v[k] = fields[j].trim().parse::<f64>().map_err(|_| {
+            v[k] = sim::record::parse_cell(fields[j]).ok_or_else(|| {
                 CampaignError::row(
                     origin,
                     i + 1,
@@ -119,6 +119,16 @@ pub fn metrics_from_timeseries(
                     format!("`{}` is not a number", fields[j]),
                 )
             })?;
+            // Only the distance to a core may be empty (no wake); an empty cell elsewhere is
+            // a damaged file.
+            if v[k].is_nan() && names[j] != "core_dist_m" {
+                return Err(CampaignError::row(
+                    origin,
+                    i + 1,
+                    names[j],
+                    "empty: expected a number",
+                ));
+            }
         }
         let [
             t_s,
@@ -142,7 +152,12 @@ pub fn metrics_from_timeseries(
             t_s,
             h_m,
             below_path_m: ils::glidepath_height_m(&sim.scenario.runway, along_m) - h_m,
-            core_dist_m: if core_m < 0.0 { f64::INFINITY } else { core_m },
+            // Empty without a wake (-1 in recordings from before empty cells).
+            core_dist_m: if core_m.is_nan() || core_m < 0.0 {
+                f64::INFINITY
+            } else {
+                core_m
+            },
             wake_active: [l, m, n, fx, fy, fz].iter().any(|x| *x != 0.0),
             bank_deg: phi.to_degrees(),
             roll_rate_dps: p.to_degrees(),

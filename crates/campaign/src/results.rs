@@ -45,51 +45,170 @@ pub fn header() -> String {
     s
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
+/// One cell of a row, typed: the CSV text and the Parquet column are both made from it, so the
+/// two files cannot disagree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    U64(u64),
+    F64(Option<f64>),
+    Bool(Option<bool>),
+    Text(Option<&'static str>),
+}
+
+impl Cell {
+    fn write(&self, s: &mut String) {
+        match *self {
+            Cell::U64(v) => {
+                let _ = write!(s, "{v}");
+            }
+            Cell::F64(Some(v)) => {
+                let _ = write!(s, "{v}");
+            }
+            Cell::Bool(Some(b)) => s.push_str(if b { "true" } else { "false" }),
+            Cell::Text(Some(t)) => s.push_str(t),
+            Cell::F64(None) | Cell::Bool(None) | Cell::Text(None) => {}
+        }
+    }
+}
+
+/// The cells of a run's row, in [`COLUMNS`] order (without the CRC). Empty cells are quantities
+/// that do not apply: no encounter, or a vortex never felt.
+pub fn cells(r: &RunResult) -> [Cell; 23] {
+    let p = &r.plan;
+    let m = &r.metrics;
+    let e = p.encounter;
+    [
+        Cell::U64(p.index),
+        Cell::U64(p.seed),
+        Cell::Bool(Some(e.is_some())),
+        Cell::Text(e.map(|e| vortex_str(e.vortex))),
+        Cell::F64(e.map(|e| e.gamma0_m2ps)),
+        Cell::F64(e.map(|e| e.psi_wv_deg)),
+        Cell::F64(e.map(|e| e.theta_wv_deg)),
+        Cell::F64(Some(p.nominal_height_ft)),
+        Cell::Text(Some(turbulence_str(p.turbulence))),
+        Cell::Text(Some(p.rules.as_str())),
+        Cell::U64(u64::from(p.replicate)),
+        Cell::F64(Some(p.lead_time_s)),
+        Cell::F64(m.encounter_h_m),
+        Cell::Bool(e.map(|_| m.vortex_met)),
+        Cell::F64(m.max_bank_deg),
+        Cell::F64(m.max_roll_rate_dps),
+        Cell::F64(m.max_wake_roll_accel_dps2),
+        Cell::F64(m.roll_control_ratio),
+        Cell::F64(m.alt_loss_m),
+        Cell::F64(m.min_h_m),
+        Cell::Text(Some(r.outcome.as_str())),
+        Cell::Text(Some(r.hazard.as_str())),
+        Cell::F64(Some(r.duration_s)),
+    ]
 }
 
 /// One line of `results.csv`, newline included.
 pub fn row(r: &RunResult) -> String {
-    let p = &r.plan;
-    let m = &r.metrics;
-    let e = p.encounter;
     let mut s = String::with_capacity(256);
-    let _ = write!(
-        s,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        p.index,
-        p.seed,
-        e.is_some(),
-        e.map(|e| vortex_str(e.vortex)).unwrap_or(""),
-        opt(e.map(|e| e.gamma0_m2ps)),
-        opt(e.map(|e| e.psi_wv_deg)),
-        opt(e.map(|e| e.theta_wv_deg)),
-        p.nominal_height_ft,
-        turbulence_str(p.turbulence),
-        p.rules.as_str(),
-        p.replicate,
-        p.lead_time_s,
-        opt(m.encounter_h_m),
-        if e.is_some() {
-            if m.vortex_met { "true" } else { "false" }
-        } else {
-            ""
-        },
-        opt(m.max_bank_deg),
-        opt(m.max_roll_rate_dps),
-        opt(m.max_wake_roll_accel_dps2),
-        opt(m.roll_control_ratio),
-        opt(m.alt_loss_m),
-        opt(m.min_h_m),
-        r.outcome.as_str(),
-        r.hazard.as_str(),
-        r.duration_s,
-    );
+    for (i, c) in cells(r).iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        c.write(&mut s);
+    }
     let crc = crc32fast::hash(s.as_bytes());
     let _ = writeln!(s, ",{crc:08x}");
     s
 }
+
+/// The rows as a Parquet table (`results.parquet`): the columns of `results.csv` with their
+/// types (whole numbers, floats, flags, text; empty cells are nulls) and each number's unit in
+/// its field's metadata; `crc32` is the CSV row's checksum, so a row can be traced to its line.
+pub fn table(results: &[RunResult], file_metadata: String) -> columnar::Table {
+    use columnar::{Column, Values};
+    let rows: Vec<[Cell; 23]> = results.iter().map(cells).collect();
+    let mut columns: Vec<Column> = COLUMNS[..23]
+        .iter()
+        .zip(KINDS)
+        .enumerate()
+        .map(|(k, (name, kind))| {
+            let values = match kind {
+                Kind::U64 => Values::U64(
+                    rows.iter()
+                        .map(|r| match r[k] {
+                            Cell::U64(v) => Some(v),
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                Kind::F64 => Values::F64(
+                    rows.iter()
+                        .map(|r| match r[k] {
+                            Cell::F64(v) => v,
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                Kind::Bool => Values::Bool(
+                    rows.iter()
+                        .map(|r| match r[k] {
+                            Cell::Bool(v) => v,
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                Kind::Text => Values::Text(
+                    rows.iter()
+                        .map(|r| match r[k] {
+                            Cell::Text(v) => v.map(str::to_string),
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+            };
+            let unit = match kind {
+                Kind::U64 | Kind::F64 => Some(columnar::unit_of(name).to_string()),
+                Kind::Bool | Kind::Text => None,
+            };
+            Column {
+                name: name.to_string(),
+                unit,
+                values,
+            }
+        })
+        .collect();
+    columns.push(Column {
+        name: "crc32".into(),
+        unit: None,
+        values: Values::Text(
+            results
+                .iter()
+                .map(|r| {
+                    let line = row(r);
+                    line.trim_end().rsplit_once(',').map(|(_, c)| c.to_string())
+                })
+                .collect(),
+        ),
+    });
+    columnar::Table {
+        columns,
+        file_metadata,
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    U64,
+    F64,
+    Bool,
+    Text,
+}
+
+/// The type of each cell of [`cells`], in order (a test checks they agree).
+const KINDS: [Kind; 23] = {
+    use Kind::*;
+    [
+        U64, U64, Bool, Text, F64, F64, F64, F64, Text, Text, U64, F64, F64, Bool, F64, F64, F64,
+        F64, F64, F64, Text, Text, F64,
+    ]
+};
 
 /// A parsed row and the line it came from.
 #[derive(Debug, Clone, PartialEq)]

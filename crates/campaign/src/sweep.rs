@@ -26,6 +26,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 pub const RESULTS_FILE: &str = "results.csv";
+/// With Parquet output: `results.csv` again, typed, units in the schema; written when the
+/// shard is complete, so its presence marks a finished shard.
+pub const RESULTS_PARQUET_FILE: &str = "results.parquet";
 /// The lock a sweep holds on its directory while it writes there (an advisory `flock`, released
 /// by the kernel when the process ends, however it ends). Left in place afterwards: removing it
 /// would race with the next sweep that opens it.
@@ -111,6 +114,8 @@ pub struct SweepOptions {
     pub limit: Option<u64>,
     /// When another sweep holds the directory's lock, wait for it to end instead of refusing.
     pub wait_for_lock: bool,
+    /// When the shard is complete, also write `results.parquet`.
+    pub parquet: bool,
 }
 
 impl Default for SweepOptions {
@@ -121,6 +126,7 @@ impl Default for SweepOptions {
             resume: false,
             limit: None,
             wait_for_lock: false,
+            parquet: false,
         }
     }
 }
@@ -489,6 +495,9 @@ pub fn sweep(
         let parsed = verified_rows(setup, &text, &origin, opts.shard, true)?;
         let mut rows: Vec<RunResult> = parsed.rows.into_iter().map(|r| r.result).collect();
         write_atomic(&results_path, &results::sorted_text(&mut rows))?;
+        if opts.parquet {
+            write_parquet(dir, &rows, &inputs.manifest(opts.shard))?;
+        }
     }
     Ok(SweepReport {
         shard_runs,
@@ -497,6 +506,36 @@ pub fn sweep(
         dropped_partial_line: parsed.partial_tail,
         complete,
     })
+}
+
+/// The file metadata of a `results.parquet`: what it is and the manifest of its sweep.
+fn parquet_metadata(manifest: &Manifest) -> String {
+    serde_json::json!({ "kind": "wakesim results", "manifest": manifest }).to_string()
+}
+
+/// Write `results.parquet` of these rows (sorted by index).
+fn write_parquet(dir: &Path, rows: &[RunResult], manifest: &Manifest) -> Result<()> {
+    let table = results::table(rows, parquet_metadata(manifest));
+    Ok(columnar::write_table(
+        &dir.join(RESULTS_PARQUET_FILE),
+        &table,
+    )?)
+}
+
+/// Check a shard's `results.parquet` against its verified `results.csv` rows (sorted).
+fn check_parquet(dir: &Path, rows: &[RunResult], manifest: &Manifest) -> Result<()> {
+    let path = dir.join(RESULTS_PARQUET_FILE);
+    let found = columnar::read_table(&path)?;
+    let expected = results::table(rows, parquet_metadata(manifest));
+    if found != expected {
+        return Err(CampaignError::Mismatch(format!(
+            "{}: does not hold the rows of {} (an edited or foreign file): delete it and \
+             resume the shard with --parquet to write it again",
+            path.display(),
+            dir.join(RESULTS_FILE).display()
+        )));
+    }
+    Ok(())
 }
 
 /// What `merge` found.
@@ -509,7 +548,9 @@ pub struct MergeReport {
 /// Join shard directories into `out` (sorted `results.csv`, the inputs and a manifest of the
 /// whole campaign), checking that they are shards of the same sweep and that no run is missing
 /// or repeated. Every row is verified against its run, rebuilt from the directory's own files.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
+/// Parquet shards (`results.parquet`) are checked against their rows, and the merged directory
+/// gets one when any shard had one or `parquet` asks for it.
+pub fn merge(dirs: &[PathBuf], out: &Path, parquet: bool) -> Result<MergeReport> {
     let Some(first) = dirs.first() else {
         return Err(CampaignError::Mismatch(
             "merge: no shard directories given".into(),
@@ -526,6 +567,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
         )));
     }
     let mut owner: Vec<Option<(usize, usize)>> = vec![None; setup.plans.len()];
+    let mut any_parquet = parquet;
     let mut all = Vec::with_capacity(setup.plans.len());
     for (k, d) in dirs.iter().enumerate() {
         let m = read_manifest(d)?;
@@ -550,6 +592,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
         let path = d.join(RESULTS_FILE);
         let origin = path.display().to_string();
         let parsed = verified_rows(&setup, &read(&path)?, &origin, m.shard, true)?;
+        if d.join(RESULTS_PARQUET_FILE).exists() {
+            let mut rows: Vec<RunResult> = parsed.rows.iter().map(|r| r.result.clone()).collect();
+            rows.sort_by_key(|r| r.plan.index);
+            check_parquet(d, &rows, &m)?;
+            any_parquet = true;
+        }
         for r in parsed.rows {
             let i = r.result.plan.index as usize;
             if let Some((kk, line)) = owner[i] {
@@ -595,6 +643,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
         .map_err(|e| CampaignError::Mismatch(e.to_string()))?;
     write_atomic(&out.join(MANIFEST_FILE), &(json + "\n"))?;
     write_atomic(&out.join(RESULTS_FILE), &results::sorted_text(&mut all))?;
+    if any_parquet {
+        write_parquet(out, &all, &manifest)?;
+    }
     Ok(MergeReport {
         runs: setup.plans.len() as u64,
         inputs: dirs.len(),

@@ -27,6 +27,49 @@ fn results(dir: &Path) -> String {
 
 fn no_progress(_: u64, _: u64) {}
 
+/// `results.parquet` holds what `results.csv` holds: every cell, typed, empty cells null, with
+/// the units of the suffix scheme in the schema.
+fn parquet_holds_the_csv_rows(dir: &Path) {
+    let t = columnar::read_table(&dir.join(sweep::RESULTS_PARQUET_FILE)).unwrap();
+    let csv = results(dir);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let names: Vec<&str> = t.columns.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, header);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(t.rows(), rows.len());
+    for (k, c) in t.columns.iter().enumerate() {
+        for (i, r) in rows.iter().enumerate() {
+            let cell = r[k];
+            let ok = match &c.values {
+                columnar::Values::F64(v) => {
+                    v[i].map(|x| x.to_bits()) == cell.parse::<f64>().ok().map(f64::to_bits)
+                }
+                columnar::Values::U64(v) => v[i] == cell.parse::<u64>().ok(),
+                columnar::Values::Bool(v) => v[i] == cell.parse::<bool>().ok(),
+                columnar::Values::Text(v) => {
+                    v[i].as_deref() == Some(cell).filter(|s| !s.is_empty())
+                }
+            };
+            assert!(ok, "{}: row {i}: `{cell}` against {:?}", c.name, c.values);
+        }
+    }
+    assert_eq!(
+        t.column("gamma0_m2ps").unwrap().unit.as_deref(),
+        Some("m^2/s")
+    );
+    assert_eq!(
+        t.column("max_roll_rate_dps").unwrap().unit.as_deref(),
+        Some("deg/s")
+    );
+    assert_eq!(t.column("outcome").unwrap().unit, None);
+    assert!(
+        t.file_metadata.contains("\"kind\":\"wakesim results\""),
+        "{}",
+        t.file_metadata
+    );
+}
+
 #[test]
 fn one_machine_and_n_shards_give_identical_merged_results() {
     let (setup, text) = small();
@@ -39,6 +82,7 @@ fn one_machine_and_n_shards_give_identical_merged_results() {
         &whole,
         &SweepOptions {
             jobs: 2,
+            parquet: true,
             ..Default::default()
         },
         &no_progress,
@@ -55,18 +99,34 @@ fn one_machine_and_n_shards_give_identical_merged_results() {
                 index: i as u64,
                 count: 3,
             },
+            parquet: true,
             ..Default::default()
         };
         let rep = sweep::sweep(&inputs(&setup, &text), d, &opts, &no_progress).unwrap();
         assert!(rep.complete);
     }
     let merged = tmp.path().join("merged");
-    let m = sweep::merge(&shards, &merged).unwrap();
+    let m = sweep::merge(&shards, &merged, false).unwrap();
     assert_eq!(m.runs, n as u64);
     assert_eq!(results(&whole), results(&merged));
+    // The Parquet shards merge to the one machine's file, byte for byte.
+    let pq = |d: &Path| std::fs::read(d.join(sweep::RESULTS_PARQUET_FILE)).unwrap();
+    assert_eq!(pq(&whole), pq(&merged));
+    parquet_holds_the_csv_rows(&whole);
+    // A shard's Parquet file that disagrees with its results.csv is refused by merge.
+    let t = columnar::read_table(&shards[1].join(sweep::RESULTS_PARQUET_FILE)).unwrap();
+    let mut edited = t.clone();
+    if let columnar::Values::F64(v) = &mut edited.column_mut("max_bank_deg").unwrap().values {
+        v[0] = Some(v[0].unwrap_or(0.0) + 1.0);
+    }
+    columnar::write_table(&shards[1].join(sweep::RESULTS_PARQUET_FILE), &edited).unwrap();
+    let e = sweep::merge(&shards, &tmp.path().join("bad"), false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("results.parquet") && e.contains("shard1"), "{e}");
     // Merging the single machine's directory changes nothing either.
     let again = tmp.path().join("again");
-    sweep::merge(std::slice::from_ref(&whole), &again).unwrap();
+    sweep::merge(std::slice::from_ref(&whole), &again, false).unwrap();
     assert_eq!(results(&whole), results(&again));
     // Sorted by index, one row per run, header first.
     let text = results(&whole);
@@ -209,15 +269,19 @@ fn merge_finds_missing_and_repeated_runs() {
         d
     };
     let (a, b) = (shard(0, 2), shard(1, 2));
-    let e = sweep::merge(std::slice::from_ref(&a), &tmp.path().join("m1"))
+    let e = sweep::merge(std::slice::from_ref(&a), &tmp.path().join("m1"), false)
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing"), "{e}");
-    let e = sweep::merge(&[a.clone(), b.clone(), a.clone()], &tmp.path().join("m2"))
-        .unwrap_err()
-        .to_string();
+    let e = sweep::merge(
+        &[a.clone(), b.clone(), a.clone()],
+        &tmp.path().join("m2"),
+        false,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("repeated"), "{e}");
-    sweep::merge(&[b, a.clone()], &tmp.path().join("m3")).unwrap();
+    sweep::merge(&[b, a.clone()], &tmp.path().join("m3"), false).unwrap();
     // Shards of another campaign do not merge.
     let mut other = common::small_campaign(43);
     other.name = "other".into();
@@ -234,7 +298,7 @@ fn merge_finds_missing_and_repeated_runs() {
         &no_progress,
     )
     .unwrap();
-    let e = sweep::merge(&[a, d], &tmp.path().join("m4"))
+    let e = sweep::merge(&[a, d], &tmp.path().join("m4"), false)
         .unwrap_err()
         .to_string();
     assert!(e.contains("other inputs"), "{e}");
@@ -296,7 +360,7 @@ fn a_second_sweep_on_a_locked_directory_is_refused_or_waits_and_no_run_is_flown_
         Err(CampaignError::Locked { .. })
     ));
     assert!(matches!(
-        sweep::merge(std::slice::from_ref(&dir), &tmp.path().join("m")).unwrap_err(),
+        sweep::merge(std::slice::from_ref(&dir), &tmp.path().join("m"), false).unwrap_err(),
         CampaignError::Locked { .. }
     ));
     assert_eq!(

@@ -28,6 +28,9 @@ pub const TIMESERIES_FILE: &str = "timeseries.csv";
 pub const MOTION_FILE: &str = "motion.csv";
 pub const LEGS_FILE: &str = "legs.csv";
 pub const SUMMARY_FILE: &str = "summary.json";
+/// With Parquet output: `timeseries.csv` and `motion.csv` again, typed, units in the schema.
+pub const TIMESERIES_PARQUET_FILE: &str = "timeseries.parquet";
+pub const MOTION_PARQUET_FILE: &str = "motion.parquet";
 
 /// The files every complete run directory holds (`legs.csv` besides, with a platform).
 pub const RUN_FILES: [&str; 5] = [
@@ -46,6 +49,8 @@ pub enum RunDirError {
         #[source]
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Parquet(#[from] columnar::ColumnarError),
     /// A `summary.json` that does not read as a summary.
     #[error("{}: {source}", path.display())]
     Summary {
@@ -144,6 +149,9 @@ pub struct RunWriter {
     extremes: Extremes,
     ticks: u64,
     line: String,
+    /// With [`RunWriter::with_parquet`]: the time series and motion as Parquet, and a row buffer.
+    parquet: Option<(columnar::F64Stream, columnar::F64Stream)>,
+    cells: Vec<Option<f64>>,
 }
 
 impl RunWriter {
@@ -164,6 +172,8 @@ impl RunWriter {
             extremes: Extremes::default(),
             ticks: 0,
             line: String::with_capacity(1024),
+            parquet: None,
+            cells: Vec::with_capacity(record::COLUMNS.len()),
         };
         let head = sim::inputs::recorded_header();
         r.inp.write(head.as_bytes())?;
@@ -179,6 +189,42 @@ impl RunWriter {
         let mut w = Out::create(&self.dir, LEGS_FILE)?;
         w.write(b"t_s,leg1_m,leg2_m,leg3_m,leg4_m,leg5_m,leg6_m,reach_scale,reach_clamped\n")?;
         self.hexapod = Some((hexapod, w));
+        Ok(())
+    }
+
+    /// Also write `timeseries.parquet` and `motion.parquet`: the same rows as the CSV files, as
+    /// float columns with each column's unit in the schema (`columnar::unit_of`); a quantity
+    /// that does not apply (`record::NONE`: `core_dist_m` without a wake, an empty cell in the CSV) is
+    /// null. They get
+    /// their names only when [`RunWriter::finish`] completes them.
+    pub fn with_parquet(&mut self) -> Result<()> {
+        let meta = |kind: &str| {
+            serde_json::json!({
+                "kind": kind,
+                "scenario_sha256": self.scenario_sha256,
+                "every_ticks": self.every,
+            })
+            .to_string()
+        };
+        let ts_cols: Vec<(&str, &str)> = record::COLUMNS
+            .iter()
+            .map(|(n, _)| (*n, columnar::unit_of(n)))
+            .collect();
+        let ts = columnar::F64Stream::create(
+            &self.dir.join(TIMESERIES_PARQUET_FILE),
+            &ts_cols,
+            &meta("wakesim timeseries"),
+        )?;
+        let motion_cols: Vec<(&str, &str)> = washout::MOTION_CSV_COLUMNS
+            .iter()
+            .map(|n| (*n, columnar::unit_of(n)))
+            .collect();
+        let motion = columnar::F64Stream::create(
+            &self.dir.join(MOTION_PARQUET_FILE),
+            &motion_cols,
+            &meta("wakesim motion"),
+        )?;
+        self.parquet = Some((ts, motion));
         Ok(())
     }
 
@@ -204,10 +250,25 @@ impl RunWriter {
             self.line.clear();
             record::row(&mut self.line, sample);
             self.ts.write(self.line.as_bytes())?;
+            if let Some((ts, _)) = self.parquet.as_mut() {
+                self.cells.clear();
+                self.cells.extend(record::COLUMNS.iter().map(|(_, f)| {
+                    let v = f(sample);
+                    (!v.is_nan()).then_some(v)
+                }));
+                ts.push(&self.cells)?;
+            }
             if let Some(m) = &sample.motion {
                 self.motion
                     .write(washout::format_motion_row(m).as_bytes())?;
                 self.motion.write(b"\n")?;
+                if let Some((_, mp)) = self.parquet.as_mut() {
+                    self.cells.clear();
+                    self.cells
+                        .extend(washout::output_values(m).into_iter().map(Some));
+                    self.cells.push(Some(f64::from(m.limited.0)));
+                    mp.push(&self.cells)?;
+                }
                 if let Some((hex, w)) = self.hexapod.as_mut() {
                     let ik = hex.solve(&washout::Pose::from_output(m));
                     self.line.clear();
@@ -246,6 +307,10 @@ impl RunWriter {
         extra: Map<String, Value>,
     ) -> Result<Summary<O>> {
         self.flush()?;
+        if let Some((ts, motion)) = self.parquet.take() {
+            ts.finish()?;
+            motion.finish()?;
+        }
         let mut summary = Summary {
             scenario: info.scenario,
             ticks: self.ticks,
@@ -286,4 +351,68 @@ pub fn read_summary<O: DeserializeOwned>(dir: &Path) -> Result<Summary<O>> {
     let p = dir.join(SUMMARY_FILE);
     let text = std::fs::read_to_string(&p).map_err(io_at(&p))?;
     Summary::from_json(&text).map_err(|source| RunDirError::Summary { path: p, source })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every column of every file a run directory holds follows the one unit-suffix scheme: a
+    /// column without a unit suffix must be one of these dimensionless quantities, flags or
+    /// codes, so a new column with a forgotten (or clashing) suffix fails here.
+    #[test]
+    fn every_recorded_column_has_a_unit_suffix_or_is_known_dimensionless() {
+        const DIMENSIONLESS: [&str; 30] = [
+            "tick",
+            "column",
+            "wheel",
+            "pedals",
+            "pitch_trim",
+            "roll_trim",
+            "brakes",
+            "mach",
+            "spoilers",
+            "throttle_left",
+            "throttle_right",
+            "gear_pos",
+            "gear_down",
+            "yaw_damper_on",
+            "cl",
+            "cd",
+            "wake_cl",
+            "wake_cm",
+            "wake_cn",
+            "vortex_frozen",
+            "vane_mistrack",
+            "vane_isolated",
+            "vane_source",
+            "vortex_axis_north",
+            "vortex_axis_east",
+            "vortex_axis_down",
+            "limited",
+            "reach_scale",
+            "reach_clamped",
+            "crashed",
+        ];
+        let inputs_header = sim::inputs::recorded_header();
+        let names = record::COLUMNS
+            .iter()
+            .map(|(n, _)| *n)
+            .chain(washout::MOTION_CSV_COLUMNS)
+            .chain(inputs_header.trim_end().split(','));
+        for n in names {
+            let unit = columnar::unit_of(n);
+            assert!(
+                unit != "1" || DIMENSIONLESS.contains(&n),
+                "column `{n}` has no unit suffix and is not a known dimensionless quantity"
+            );
+            // A direction is spelled out: `_n`, `_e`, `_d` before a unit are not directions.
+            for clash in ["_n_mps", "_e_mps", "_d_mps", "_e_m", "_d_m", "_nm"] {
+                assert!(
+                    !n.ends_with(clash),
+                    "column `{n}`: ambiguous suffix `{clash}`"
+                );
+            }
+        }
+    }
 }

@@ -33,6 +33,11 @@ pub struct Sample {
 
 type Col = (&'static str, fn(&Sample) -> f64);
 
+/// A quantity that does not apply to a tick (the distance to a core, the cores themselves,
+/// without a wake): an empty cell in `timeseries.csv`, a null in `timeseries.parquet`, NaN in
+/// memory. Never a number that could be read as a value.
+pub const NONE: f64 = f64::NAN;
+
 fn b(x: bool) -> f64 {
     if x { 1.0 } else { 0.0 }
 }
@@ -91,9 +96,9 @@ pub const COLUMNS: &[Col] = &[
     ("wake_cl", |s| s.wake_coeffs.x),
     ("wake_cm", |s| s.wake_coeffs.y),
     ("wake_cn", |s| s.wake_coeffs.z),
-    ("wake_l_nm", |s| s.out.diag.wake.moment_body_nm.x),
-    ("wake_m_nm", |s| s.out.diag.wake.moment_body_nm.y),
-    ("wake_n_nm", |s| s.out.diag.wake.moment_body_nm.z),
+    ("wake_l_n_m", |s| s.out.diag.wake.moment_body_nm.x),
+    ("wake_m_n_m", |s| s.out.diag.wake.moment_body_nm.y),
+    ("wake_n_n_m", |s| s.out.diag.wake.moment_body_nm.z),
     ("wake_fx_n", |s| s.out.diag.wake.force_body_n.x),
     ("wake_fy_n", |s| s.out.diag.wake.force_body_n.y),
     ("wake_fz_n", |s| s.out.diag.wake.force_body_n.z),
@@ -101,7 +106,7 @@ pub const COLUMNS: &[Col] = &[
         if s.core_dist_m.is_finite() {
             s.core_dist_m
         } else {
-            -1.0
+            NONE
         }
     }),
     ("vortex_frozen", |s| b(s.vortex_frozen)),
@@ -134,30 +139,36 @@ pub const COLUMNS: &[Col] = &[
     ("p_static_ind_pa", |s| s.air_data.static_pressure_ind_pa),
     ("qbar_pa", |s| s.out.diag.qbar_pa),
     ("qbar_ind_pa", |s| s.air_data.qbar_ind_pa),
-    ("core_left_n_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[0].x)
+    ("core_left_north_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[0].x)
     }),
-    ("core_left_e_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[0].y)
+    ("core_left_east_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[0].y)
     }),
-    ("core_left_d_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[0].z)
+    ("core_left_down_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[0].z)
     }),
-    ("core_right_n_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[1].x)
+    ("core_right_north_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[1].x)
     }),
-    ("core_right_e_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[1].y)
+    ("core_right_east_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[1].y)
     }),
-    ("core_right_d_m", |s| {
-        s.vortex_cores_ned_m.map_or(0.0, |c| c[1].z)
+    ("core_right_down_m", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |c| c[1].z)
     }),
-    ("vortex_axis_n", |s| s.vortex_axis_ned.x),
-    ("vortex_axis_e", |s| s.vortex_axis_ned.y),
-    ("vortex_axis_d", |s| s.vortex_axis_ned.z),
-    ("gust_n_mps", |s| s.gust_ned_mps.x),
-    ("gust_e_mps", |s| s.gust_ned_mps.y),
-    ("gust_d_mps", |s| s.gust_ned_mps.z),
+    ("vortex_axis_north", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |_| s.vortex_axis_ned.x)
+    }),
+    ("vortex_axis_east", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |_| s.vortex_axis_ned.y)
+    }),
+    ("vortex_axis_down", |s| {
+        s.vortex_cores_ned_m.map_or(NONE, |_| s.vortex_axis_ned.z)
+    }),
+    ("gust_north_mps", |s| s.gust_ned_mps.x),
+    ("gust_east_mps", |s| s.gust_ned_mps.y),
+    ("gust_down_mps", |s| s.gust_ned_mps.z),
 ];
 
 pub fn header() -> String {
@@ -166,15 +177,27 @@ pub fn header() -> String {
     s
 }
 
-/// Append one row.
+/// Append one row ([`NONE`] as an empty cell).
 pub fn row(out: &mut String, s: &Sample) {
     for (i, (_, f)) in COLUMNS.iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
-        push_f64(out, f(s));
+        let v = f(s);
+        if !v.is_nan() {
+            push_f64(out, v);
+        }
     }
     out.push('\n');
+}
+
+/// Read one cell of `timeseries.csv`: an empty cell is [`NONE`]; None when it is not a number.
+pub fn parse_cell(text: &str) -> Option<f64> {
+    let t = text.trim();
+    if t.is_empty() {
+        return Some(NONE);
+    }
+    t.parse::<f64>().ok().filter(|v| !v.is_nan())
 }
 
 /// The shortest text that reads back to the same bits (so rows are exact and identical on every

@@ -248,7 +248,7 @@ pub struct WakeMap {
 impl WakeMap {
     /// `wake_map.csv`: one line per cell (Rust's shortest round-trip numbers).
     pub fn csv(&self) -> String {
-        let mut s = String::from("dy_m,dz_m,cl_roll,cm_pitch,cn_yaw,cx,cy,cz\n");
+        let mut s = String::from("dy_m,dz_m,wake_cl,wake_cm,wake_cn,wake_cx,wake_cy,wake_cz\n");
         for c in &self.cells {
             let k = c.c;
             let _ = writeln!(

@@ -105,7 +105,7 @@ fn the_library_map_gives_the_old_binary_numbers() {
         }
     }
     let csv = map.csv();
-    assert!(csv.starts_with("dy_m,dz_m,cl_roll,cm_pitch,cn_yaw,cx,cy,cz\n"));
+    assert!(csv.starts_with("dy_m,dz_m,wake_cl,wake_cm,wake_cn,wake_cx,wake_cy,wake_cz\n"));
     assert_eq!(csv.lines().count(), n * n + 1);
     // Centred on the right core the map rolls left (wake-physics.md).
     let centre = mapper.at(0.0, 0.0);

@@ -104,6 +104,10 @@ pub struct SweepArgs {
     /// No progress bar; print the wall time, the throughput and the peak memory at the end.
     #[arg(long)]
     pub bench: bool,
+    /// When the shard is complete, also write results.parquet (typed columns, units in the
+    /// schema) for pandas, polars and DuckDB; results.csv stays the journal that --resume reads.
+    #[arg(long)]
+    pub parquet: bool,
 }
 
 #[derive(clap::Args)]
@@ -114,6 +118,10 @@ pub struct MergeArgs {
     /// Where to write the merged sweep.
     #[arg(long)]
     pub out: PathBuf,
+    /// Also write results.parquet (without this flag: when any shard has one; each shard's
+    /// is checked against its results.csv).
+    #[arg(long)]
+    pub parquet: bool,
 }
 
 #[derive(clap::Args)]
@@ -520,6 +528,7 @@ fn fly(a: FlyArgs) -> Result<()> {
         schedule,
         motion_udp: a.motion_udp.clone(),
         platform: None,
+        parquet: false,
         smoke: false,
         flight_director: configs::flight_director()?,
     };
@@ -682,6 +691,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         resume: a.resume,
         limit: a.limit,
         wait_for_lock: a.wait,
+        parquet: a.parquet,
     };
     let shard_runs = ci
         .setup
@@ -748,7 +758,7 @@ fn memory_kb(key: &str) -> Option<u64> {
 }
 
 pub fn merge(a: MergeArgs) -> Result<()> {
-    let r = sweep::merge(&a.dirs, &a.out)?;
+    let r = sweep::merge(&a.dirs, &a.out, a.parquet)?;
     println!(
         "merged {} shard directories: all {} runs present once; wrote {}",
         r.inputs,

@@ -88,6 +88,9 @@ pub struct FlyArgs {
     /// Stewart-platform geometry: also record legs.csv (six leg lengths per motion command).
     #[arg(long)]
     pub platform: Option<PathBuf>,
+    /// Also record timeseries.parquet and motion.parquet (units in the schema).
+    #[arg(long)]
+    pub parquet: bool,
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
@@ -224,6 +227,8 @@ pub struct Shared {
     pub schedule: Option<Arc<InputSchedule>>,
     pub motion_udp: Option<String>,
     pub platform: Option<PathBuf>,
+    /// Also record the time series and motion as Parquet.
+    pub parquet: bool,
     pub smoke: bool,
     pub flight_director: cockpit::FlightDirectorConfig,
 }
@@ -326,6 +331,7 @@ pub fn fly(args: FlyArgs) -> Result<()> {
         schedule,
         motion_udp: args.motion_udp.clone(),
         platform: args.platform.clone(),
+        parquet: args.parquet,
         smoke: args.smoke,
         flight_director: crate::configs::flight_director()?,
     };
@@ -446,6 +452,9 @@ impl<D: Director> WindowSession<D> {
             motion.as_mut(),
             self.shared.platform.as_deref(),
         )?;
+        if self.shared.parquet {
+            recorder.with_parquet()?;
+        }
         let view = ViewSetup::new(
             &sim.scenario,
             spec.ifr,

@@ -81,6 +81,9 @@ enum Command {
         /// Send the motion packets as fast as the replay goes (for a logger, never a platform).
         #[arg(long, requires = "motion_udp")]
         motion_unpaced: bool,
+        /// Also write timeseries.parquet and motion.parquet (units in the schema).
+        #[arg(long)]
+        parquet: bool,
     },
     /// Offline S.01 washout of a recorded motion (columns as in timeseries.csv).
     Washout {
@@ -204,7 +207,8 @@ fn main() -> ExitCode {
             out,
             motion_udp,
             motion_unpaced,
-        }) => run::replay(&dir, &out, motion_udp.as_deref(), motion_unpaced),
+            parquet,
+        }) => run::replay(&dir, &out, motion_udp.as_deref(), motion_unpaced, parquet),
         Some(Command::Washout { input, out, config }) => {
             motion_cmd::washout_cmd(&input, &out, config.as_deref())
         }

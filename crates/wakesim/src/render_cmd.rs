@@ -68,9 +68,9 @@ impl Timeseries {
             }
             let mut row = Vec::with_capacity(f.len());
             for (k, v) in f.iter().enumerate() {
-                let x: f64 = v.trim().parse().map_err(|_| {
+                let x = sim::record::parse_cell(v).ok_or_else(|| {
                     anyhow::anyhow!(
-                        "{origin}:{}: {}: `{}` is not a number; expected a number",
+                        "{origin}:{}: {}: `{}` is not a number; expected a number or an empty cell",
                         i + 1,
                         names[k],
                         v.trim()

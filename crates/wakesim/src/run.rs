@@ -43,6 +43,11 @@ pub struct RunArgs {
     /// also write legs.csv, the six leg lengths of every motion command (reach-clamped).
     #[arg(long)]
     pub platform: Option<PathBuf>,
+    /// Also write timeseries.parquet and motion.parquet: the same rows, typed, each column's
+    /// unit in the schema, for pandas, polars and DuckDB (the CSV files stay: replay, render
+    /// and plot read them).
+    #[arg(long)]
+    pub parquet: bool,
 }
 
 /// Attach a hexapod to a run writer (`legs.csv` beside `motion.csv`) and to the motion link
@@ -169,9 +174,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         schedule.as_ref(),
         ticks,
         &out,
-        args.motion_udp.as_deref(),
-        args.motion_unpaced,
-        args.platform.as_deref(),
+        &Outputs {
+            motion_udp: args.motion_udp.as_deref(),
+            motion_unpaced: args.motion_unpaced,
+            platform: args.platform.as_deref(),
+            parquet: args.parquet,
+        },
     )?;
     print_summary(&summary, &out);
     Ok(())
@@ -182,6 +190,7 @@ pub fn replay(
     out: &Path,
     motion_udp: Option<&str>,
     motion_unpaced: bool,
+    parquet: bool,
 ) -> Result<()> {
     let sc_path = dir.join("scenario.toml");
     let in_path = dir.join("inputs.csv");
@@ -210,9 +219,12 @@ pub fn replay(
         Some(&schedule),
         ticks,
         out,
-        motion_udp,
-        motion_unpaced,
-        None,
+        &Outputs {
+            motion_udp,
+            motion_unpaced,
+            platform: None,
+            parquet,
+        },
     )?;
     print_summary(&summary, out);
     Ok(())
@@ -284,6 +296,14 @@ pub fn resolve_for_recording(sc: Scenario) -> Result<(String, Scenario)> {
     Ok((text, sc))
 }
 
+/// Where a run's outputs go besides its directory: the motion link, the platform, Parquet.
+struct Outputs<'a> {
+    motion_udp: Option<&'a str>,
+    motion_unpaced: bool,
+    platform: Option<&'a Path>,
+    parquet: bool,
+}
+
 /// Fly and write a run directory. Motion packets leave from this loop, right after each step
 /// (`sim::MotionSink`); the writer only writes files.
 fn execute(
@@ -291,10 +311,14 @@ fn execute(
     schedule: Option<&InputSchedule>,
     ticks: u64,
     out: &Path,
-    motion_udp: Option<&str>,
-    motion_unpaced: bool,
-    platform: Option<&Path>,
+    outputs: &Outputs,
 ) -> Result<Summary> {
+    let Outputs {
+        motion_udp,
+        motion_unpaced,
+        platform,
+        parquet,
+    } = *outputs;
     let (text, sc) = resolve_for_recording(sc)?;
     let mut sim = Sim::new(sc)?;
     let mut udp = motion_udp
@@ -303,6 +327,9 @@ fn execute(
     let pending = PendingDir::create(out)?;
     let mut rec = RunWriter::create(&pending.tmp, &text, sim.scenario.sim.output_every_ticks())?;
     attach_hexapod(&mut rec, udp.as_mut(), platform)?;
+    if parquet {
+        rec.with_parquet()?;
+    }
     let dt_s = sim.dt_s();
     if udp.is_some() && motion_unpaced {
         eprintln!(

@@ -65,59 +65,34 @@ cockpit_tick!(
     flaps_deg,
     gear_pos,
     /// The vortex cores (0 without a placed pair, as the recording writes them) and the axis.
-    core_left_n_m,
-    core_left_e_m,
-    core_left_d_m,
-    core_right_n_m,
-    core_right_e_m,
-    core_right_d_m,
-    vortex_axis_n,
-    vortex_axis_e,
-    vortex_axis_d,
+    core_left_north_m,
+    core_left_east_m,
+    core_left_down_m,
+    core_right_north_m,
+    core_right_east_m,
+    core_right_down_m,
+    vortex_axis_north,
+    vortex_axis_east,
+    vortex_axis_down,
 );
 
 impl CockpitTick {
-    /// From a live sample: the same values its `timeseries.csv` row records.
+    /// From a live sample: the values its `timeseries.csv` row records, read through the same
+    /// column accessors (`sim::record::COLUMNS`), so the live and the rendered cockpit agree by
+    /// construction.
     pub fn from_sample(s: &Sample) -> CockpitTick {
-        let o = &s.out;
-        let cores = s.vortex_cores_ned_m.unwrap_or([DVec3::ZERO; 2]);
-        CockpitTick {
-            t_s: o.t_s,
-            north_m: o.pos_ned_m.x,
-            east_m: o.pos_ned_m.y,
-            h_m: o.h_m,
-            vn_mps: o.vel_ned_mps.x,
-            ve_mps: o.vel_ned_mps.y,
-            vd_mps: o.vel_ned_mps.z,
-            phi_rad: o.phi_rad,
-            theta_rad: o.theta_rad,
-            psi_rad: o.psi_rad,
-            q_radps: o.omega_body_radps.y,
-            r_radps: o.omega_body_radps.z,
-            ny_g: o.ny_g,
-            nz_g: o.nz_g,
-            alpha_ind_rad: s.air_data.alpha_ind_rad,
-            ias_ind_kt: s.air_data.ias_ind_kt,
-            altitude_ind_m: s.air_data.altitude_ind_m,
-            vs_ind_mps: s.air_data.vs_ind_mps,
-            gs_dev_dots: s.gs_dev_dots,
-            loc_dev_dots: s.loc_dev_dots,
-            stabilizer_rad: o.stabilizer_rad,
-            aileron_trim_rad: o.aileron_trim_rad,
-            rpm_left_pct: o.rpm_pct[0],
-            rpm_right_pct: o.rpm_pct[1],
-            flaps_deg: o.flaps_deg,
-            gear_pos: o.gear_pos,
-            core_left_n_m: cores[0].x,
-            core_left_e_m: cores[0].y,
-            core_left_d_m: cores[0].z,
-            core_right_n_m: cores[1].x,
-            core_right_e_m: cores[1].y,
-            core_right_d_m: cores[1].z,
-            vortex_axis_n: s.vortex_axis_ned.x,
-            vortex_axis_e: s.vortex_axis_ned.y,
-            vortex_axis_d: s.vortex_axis_ned.z,
-        }
+        static INDEX: std::sync::OnceLock<Vec<usize>> = std::sync::OnceLock::new();
+        let index = INDEX.get_or_init(|| {
+            let names: Vec<String> = sim::record::COLUMNS
+                .iter()
+                .map(|(n, _)| n.to_string())
+                .collect();
+            // The column list is compiled in; a test checks every cockpit column is in it.
+            CockpitColumns::resolve(&names, "sim::record::COLUMNS")
+                .map(|c| c.index)
+                .unwrap_or_default()
+        });
+        CockpitTick::from_values(index.iter().map(|&i| (sim::record::COLUMNS[i].1)(s)))
     }
 }
 
@@ -200,11 +175,15 @@ impl ViewSetup {
     /// The cockpit state of one tick. Instruments read the indicated (air data) values.
     /// With `smoke`, the vortex cores of the tick are drawn as smoke tubes.
     pub fn state(&self, t: &CockpitTick, status: String) -> CockpitState {
-        let axis = DVec3::new(t.vortex_axis_n, t.vortex_axis_e, t.vortex_axis_d);
+        let axis = DVec3::new(t.vortex_axis_north, t.vortex_axis_east, t.vortex_axis_down);
         let vortex_cores = if self.smoke && axis.length() > 0.5 {
             [
-                DVec3::new(t.core_left_n_m, t.core_left_e_m, t.core_left_d_m),
-                DVec3::new(t.core_right_n_m, t.core_right_e_m, t.core_right_d_m),
+                DVec3::new(t.core_left_north_m, t.core_left_east_m, t.core_left_down_m),
+                DVec3::new(
+                    t.core_right_north_m,
+                    t.core_right_east_m,
+                    t.core_right_down_m,
+                ),
             ]
             .into_iter()
             .map(|point_ned_m| VortexCore {
@@ -297,6 +276,15 @@ mod tests {
             crate::configs::flight_director().unwrap(),
         );
         (view, sim::Sim::new(sc).unwrap())
+    }
+
+    #[test]
+    fn every_cockpit_column_is_a_recorded_column() {
+        let names: Vec<String> = sim::record::COLUMNS
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect();
+        CockpitColumns::resolve(&names, "sim::record::COLUMNS").unwrap();
     }
 
     #[test]

@@ -25,7 +25,8 @@ pub mod washout;
 
 pub use config::{ConfigError, Params, S01Config};
 pub use csv::{
-    MOTION_CSV_COLUMNS, MOTION_INPUT_COLUMNS, format_motion_row, motion_csv_header, parse_input_row,
+    MOTION_CSV_COLUMNS, MOTION_INPUT_COLUMNS, format_motion_row, motion_csv_header, output_values,
+    parse_input_row,
 };
 pub use hexapod::{Hexapod, HexapodConfig, HexapodError, IkSolution, Pose};
 pub use packet::{
