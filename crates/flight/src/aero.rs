@@ -43,7 +43,9 @@ fn soft_ramp(x: f64) -> f64 {
 
 /// The stall angle of attack (rad) of a configuration: where the linear lift reaches CLmax.
 pub fn stall_alpha_rad(p: &Params, flaps_deg: f64, gear_pos: f64, spoilers: f64) -> f64 {
-    let a = &p.data.aero;
+    let Some(a) = p.data.aero.as_ref() else {
+        return f64::INFINITY;
+    };
     let ff = flaps_deg / a.flaps.reference_deg;
     let cl0 = a.cl0 + ff * a.flaps.cl0 + gear_pos * a.gear_down.cl0 + spoilers * a.spoilers.cl0;
     let cla = a.cl_alpha_per_rad + ff * a.flaps.cl_alpha_per_rad;
@@ -51,12 +53,17 @@ pub fn stall_alpha_rad(p: &Params, flaps_deg: f64, gear_pos: f64, spoilers: f64)
 }
 
 /// Maximum lift coefficient of the basic wing at a flap setting.
+/// (An aircraft without the derivative model has no modelled stall: infinite.)
 pub fn cl_max(p: &Params, flaps_deg: f64) -> f64 {
-    let s = &p.data.aero.stall;
-    s.cl_max_clean + (flaps_deg / p.data.aero.flaps.reference_deg) * s.cl_max_flaps_increment
+    let Some(a) = p.data.aero.as_ref() else {
+        return f64::INFINITY;
+    };
+    a.stall.cl_max_clean + (flaps_deg / a.flaps.reference_deg) * a.stall.cl_max_flaps_increment
 }
 
-/// All six coefficients. `phat = p b/2V`, `qhat = q c/2V`, `rhat = r b/2V`.
+/// All six coefficients of the derivative model. `phat = p b/2V`, `qhat = q c/2V`,
+/// `rhat = r b/2V`. An aircraft without that model (the fighter flies `crate::f16`'s tables) has
+/// no derivative coefficients: zero.
 pub fn coefficients(
     p: &Params,
     alpha_rad: f64,
@@ -66,7 +73,9 @@ pub fn coefficients(
     rhat: f64,
     u: &AeroInputs,
 ) -> Coefficients {
-    let a = &p.data.aero;
+    let Some(a) = p.data.aero.as_ref() else {
+        return Coefficients::default();
+    };
     let f = &a.flaps;
     let ff = u.flaps_deg / f.reference_deg;
     let g = u.gear_pos;

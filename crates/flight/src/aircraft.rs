@@ -297,13 +297,25 @@ impl Aircraft {
     /// Advance one tick. Returns the outputs describing the state at the start of the tick.
     pub fn step(&mut self, controls: &PilotControls, inputs: &TickInputs) -> Outputs {
         let c = controls.sanitized();
-        let surf = control_surfaces(
+        let command = control_surfaces(
             &self.params,
             self.systems.aileron_trim_rad,
             &c,
             inputs.turb_aileron_rad,
             inputs.turb_elevator_rad,
         );
+        // The fighter's surfaces are servos: the airframe feels where they are, not the command.
+        let surf = if self.params.f16.is_some() {
+            let [e, a, r] = self.systems.actuators_rad;
+            PilotSurfaces {
+                elevator_rad: e,
+                aileron_rad: a,
+                rudder_rad: r,
+                ..command
+            }
+        } else {
+            command
+        };
         let env = Environment {
             wind_ned_mps: inputs.wind_ned_mps,
             field: inputs.field,
@@ -322,7 +334,7 @@ impl Aircraft {
         let out = self.outputs(&c, &surf, &deriv.omega, &diag);
         if !self.is_crashed() {
             self.state = new_state;
-            self.update_systems(&c);
+            self.update_systems(&c, &command);
             self.ay_prev_g = out.ny_g;
         }
         self.tick += 1;
@@ -382,7 +394,7 @@ impl Aircraft {
     }
 
     /// Actuators and engines follow their commands at their rates (exact first-order updates).
-    fn update_systems(&mut self, c: &PilotControls) {
+    fn update_systems(&mut self, c: &PilotControls, command: &PilotSurfaces) {
         let k = &self.params.data.controls;
         let dt = self.dt_s;
         let sys = &mut self.systems;
@@ -403,7 +415,30 @@ impl Aircraft {
         let dg = gear_target - sys.gear_pos;
         let max_dg = dt / k.gear_transit_s;
         sys.gear_pos += dg.clamp(-max_dg, max_dg);
-        let e = &self.params.data.engines;
+        sys.yaw_damper_on = c.yaw_damper_on;
+        if let Some(f) = &self.params.data.f16 {
+            // The source's power lag over one tick, exactly (its target and time constant held).
+            let cmd = commanded_rpm_pct(&self.params, c.throttle_left);
+            let (target, rtau) = crate::f16::power_lag(&f.engine, sys.rpm_pct[0], cmd);
+            let pow = sys.rpm_pct[0] + (target - sys.rpm_pct[0]) * (1.0 - (-dt * rtau).exp());
+            sys.rpm_pct = [pow, pow];
+            // Servos: a first-order lag toward the command, rate-limited, inside the surface
+            // limits (`control_surfaces` already holds the command inside them).
+            let a = &f.actuators;
+            let lag = 1.0 - (-dt / a.time_constant_s).exp();
+            for (pos, (cmd, rate_dps)) in sys.actuators_rad.iter_mut().zip([
+                (command.elevator_rad, a.stabilator_rate_limit_dps),
+                (command.aileron_rad, a.aileron_rate_limit_dps),
+                (command.rudder_rad, a.rudder_rate_limit_dps),
+            ]) {
+                let max_step = rate_dps.to_radians() * dt;
+                *pos += ((cmd - *pos) * lag).clamp(-max_step, max_step);
+            }
+            return;
+        }
+        let Some(e) = self.params.data.engines.as_ref() else {
+            return;
+        };
         for (rpm, thr) in sys
             .rpm_pct
             .iter_mut()
@@ -413,7 +448,6 @@ impl Aircraft {
             let tau = e.spool_tau_table_pct_s.eval(*rpm).max(1e-3);
             *rpm += (target - *rpm) * (1.0 - (-dt / tau).exp());
         }
-        sys.yaw_damper_on = c.yaw_damper_on;
     }
 
     fn crash(&mut self, reason: CrashReason) {

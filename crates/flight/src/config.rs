@@ -9,14 +9,43 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct AircraftData {
     pub name: String,
+    /// Which aerodynamic and engine model flies this aircraft (the same rigid body, atmosphere,
+    /// gear, air data and wake interaction step either).
+    #[serde(default, skip_serializing_if = "AircraftKind::is_derivatives")]
+    pub kind: AircraftKind,
     pub geometry: Geometry,
     pub mass: Mass,
-    pub aero: Aero,
+    /// The derivative model (`kind = "derivatives"`, the Learjet).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<Aero>,
+    /// The fighter's tables and engine (`kind = "f16_tables"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f16: Option<crate::f16::F16Data>,
     pub controls: Controls,
-    pub engines: Engines,
+    /// The Learjet's twin turbojets (`kind = "derivatives"`); the fighter's engine is in `[f16]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engines: Option<Engines>,
     pub gear: Gear,
     pub air_data: crate::airdata::AirDataConfig,
     pub interaction: crate::strip::InteractionConfig,
+}
+
+/// The aerodynamic and engine model of an aircraft file.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AircraftKind {
+    /// Stability derivatives with configuration increments and twin turbojets (`[aero]`,
+    /// `[engines]`): the Learjet.
+    #[default]
+    Derivatives,
+    /// The F-16 wind-tunnel tables and afterburning turbofan (`[f16]`).
+    F16Tables,
+}
+
+impl AircraftKind {
+    fn is_derivatives(&self) -> bool {
+        *self == AircraftKind::Derivatives
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
@@ -158,7 +187,7 @@ pub struct Stall {
     pub cd_stall_table_deg: Table1,
 }
 
-fn ser_table<S: serde::Serializer>(t: &Table1, s: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn ser_table<S: serde::Serializer>(t: &Table1, s: S) -> Result<S::Ok, S::Error> {
     t.points().serialize(s)
 }
 
@@ -239,10 +268,72 @@ fn non_negative(field: &str, v: f64) -> Result<(), AircraftDataError> {
     check(field, v, v >= 0.0, "zero or a positive number")
 }
 
+/// The Learjet engines' checks (only an aircraft of the derivative kind has them).
+fn validate_engines(e: &Engines) -> Result<(), AircraftDataError> {
+    positive("engines.static_thrust_each_lbf", e.static_thrust_each_lbf)?;
+    positive("engines.altitude_scale_m", e.altitude_scale_m)?;
+    positive("engines.max_rpm_pct", e.max_rpm_pct)?;
+    non_negative("engines.idle_thrust_fraction", e.idle_thrust_fraction)?;
+    check(
+        "engines.thrust_rpm_exponent",
+        e.thrust_rpm_exponent,
+        (0.5..=4.0).contains(&e.thrust_rpm_exponent),
+        "an exponent between 0.5 and 4 (turbojet thrust grows with rpm to about the 2nd to 3rd power)",
+    )?;
+    check(
+        "engines.idle_thrust_fraction",
+        e.idle_thrust_fraction,
+        e.idle_thrust_fraction < 1.0,
+        "a fraction of full thrust below 1",
+    )?;
+    check(
+        "engines.idle_rpm_pct",
+        e.idle_rpm_pct,
+        e.idle_rpm_pct >= 0.0 && e.idle_rpm_pct < e.max_rpm_pct,
+        "a percentage below max_rpm_pct",
+    )
+}
+
 impl AircraftData {
     /// Reject values no aircraft can have (negative mass, zero span, an inertia tensor that is not
     /// positive definite, ...), naming the field. Every other number is taken as given.
     pub fn validate(&self) -> Result<(), AircraftDataError> {
+        match (self.kind, &self.aero, &self.f16) {
+            (AircraftKind::Derivatives, Some(a), None) => {
+                let Some(e) = &self.engines else {
+                    return Err(AircraftDataError {
+                        field: "engines".into(),
+                        value: "missing".into(),
+                        expected: "an [engines] section (kind = \"derivatives\")".into(),
+                    });
+                };
+                validate_engines(e)?;
+                for (f, v) in [
+                    ("aero.flaps.reference_deg", a.flaps.reference_deg),
+                    ("aero.stall.cl_max_clean", a.stall.cl_max_clean),
+                    ("aero.stall.break_width_deg", a.stall.break_width_deg),
+                    ("aero.cl_alpha_per_rad", a.cl_alpha_per_rad),
+                ] {
+                    positive(f, v)?;
+                }
+                non_negative("aero.cd0", a.cd0)?;
+                non_negative("aero.cd_k", a.cd_k)?;
+            }
+            (AircraftKind::F16Tables, None, Some(f)) => {
+                crate::f16::F16Model::new(f)?;
+            }
+            (kind, aero, f16) => {
+                return Err(AircraftDataError {
+                    field: "kind".into(),
+                    value: format!(
+                        "{kind:?} with{} [aero] and with{} [f16]",
+                        if aero.is_some() { "" } else { "out" },
+                        if f16.is_some() { "" } else { "out" }
+                    ),
+                    expected: "kind = \"derivatives\" (the default) with an [aero] section, or kind = \"f16_tables\" with an [f16] section, not both".into(),
+                });
+            }
+        }
         let g = &self.geometry;
         for (f, v) in [
             ("geometry.wing_area_ft2", g.wing_area_ft2),
@@ -293,12 +384,6 @@ impl AircraftData {
                 self.controls.yaw_damper_washout_tau_s,
             ),
             (
-                "engines.static_thrust_each_lbf",
-                self.engines.static_thrust_each_lbf,
-            ),
-            ("engines.altitude_scale_m", self.engines.altitude_scale_m),
-            ("engines.max_rpm_pct", self.engines.max_rpm_pct),
-            (
                 "gear.nose_stiffness_lbf_per_ft",
                 self.gear.nose_stiffness_lbf_per_ft,
             ),
@@ -310,13 +395,6 @@ impl AircraftData {
                 "gear.touchdown_sink_limit_fps",
                 self.gear.touchdown_sink_limit_fps,
             ),
-            ("aero.flaps.reference_deg", self.aero.flaps.reference_deg),
-            ("aero.stall.cl_max_clean", self.aero.stall.cl_max_clean),
-            (
-                "aero.stall.break_width_deg",
-                self.aero.stall.break_width_deg,
-            ),
-            ("aero.cl_alpha_per_rad", self.aero.cl_alpha_per_rad),
         ] {
             positive(f, v)?;
         }
@@ -340,12 +418,6 @@ impl AircraftData {
             ("gear.rolling_friction", self.gear.rolling_friction),
             ("gear.braking_friction", self.gear.braking_friction),
             ("gear.side_friction", self.gear.side_friction),
-            ("aero.cd0", self.aero.cd0),
-            ("aero.cd_k", self.aero.cd_k),
-            (
-                "engines.idle_thrust_fraction",
-                self.engines.idle_thrust_fraction,
-            ),
         ] {
             non_negative(f, v)?;
         }
@@ -356,29 +428,10 @@ impl AircraftData {
             "a taper ratio in (0, 1]",
         )?;
         check(
-            "engines.thrust_rpm_exponent",
-            self.engines.thrust_rpm_exponent,
-            (0.5..=4.0).contains(&self.engines.thrust_rpm_exponent),
-            "an exponent between 0.5 and 4 (turbojet thrust grows with rpm to about the 2nd to 3rd power)",
-        )?;
-        check(
-            "engines.idle_thrust_fraction",
-            self.engines.idle_thrust_fraction,
-            self.engines.idle_thrust_fraction < 1.0,
-            "a fraction of full thrust below 1",
-        )?;
-        check(
             "geometry.htail_downwash_gradient",
             g.htail_downwash_gradient,
             (0.0..1.0).contains(&g.htail_downwash_gradient),
             "a gradient in [0, 1) (at 1 the tail would feel no change of angle of attack)",
-        )?;
-        check(
-            "engines.idle_rpm_pct",
-            self.engines.idle_rpm_pct,
-            self.engines.idle_rpm_pct >= 0.0
-                && self.engines.idle_rpm_pct < self.engines.max_rpm_pct,
-            "a percentage below max_rpm_pct",
         )?;
         check(
             "controls.stabilizer_nose_up_limit_deg",

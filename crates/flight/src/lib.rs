@@ -1,4 +1,5 @@
-//! Learjet 23/24-class flight dynamics: ISA atmosphere, six-degree-of-freedom rigid body,
+//! Flight dynamics of the Learjet 23/24-class jet (derivatives) and the F-16-class fighter (wind-tunnel
+//! tables): ISA atmosphere, six-degree-of-freedom rigid body,
 //! aerodynamics, engines, gear, controls and trim. Pure: no I/O, no knowledge of windows or files.
 
 pub mod controls;
@@ -12,6 +13,7 @@ pub mod boxes;
 pub mod config;
 pub mod consistency;
 pub mod error;
+pub mod f16;
 pub mod linear;
 pub mod model;
 pub mod params;
@@ -21,7 +23,7 @@ pub mod trim;
 pub mod wind;
 
 pub use aircraft::{Aircraft, CrashReason, FlightStatus, Outputs, TickInputs, Touchdown};
-pub use config::{AircraftData, AircraftDataError};
+pub use config::{AircraftData, AircraftDataError, AircraftKind};
 pub use model::{BodyState, Environment, Loads, WakeInteraction};
 pub use params::Params;
 pub use trim::{TrimControl, TrimError, TrimRequest, TrimResult, trim};

@@ -127,8 +127,13 @@ pub struct Systems {
     pub flaps_deg: f64,
     /// 0 up .. 1 down and locked.
     pub gear_pos: f64,
+    /// Engine rpm, percent; for the fighter (one engine) the power level of the source's power
+    /// lag, 0..100 %, in both entries.
     pub rpm_pct: [f64; 2],
     pub yaw_damper_on: bool,
+    /// Actuator positions of the fighter's stabilator, aileron and rudder, rad (its surfaces
+    /// are rate-limited servos; the Learjet's follow the pilot directly and leave these 0).
+    pub actuators_rad: [f64; 3],
 }
 
 /// Surface commands from the pilot (plus turbulence-equivalent inputs), rad.
@@ -198,7 +203,9 @@ pub fn yaw_damper_rudder_rad(p: &Params, r_radps: f64, yd_lowpass_radps: f64, ay
 /// Thrust of one engine at full rpm (N) in given air: STENGEL's density lapse and altitude
 /// cut-off. Evaluated once per stage for both engines.
 pub fn engine_full_thrust_n(p: &Params, air: &Air, altitude_m: f64) -> f64 {
-    let e = &p.data.engines;
+    let Some(e) = p.data.engines.as_ref() else {
+        return 0.0;
+    };
     let lapse = (air.density_kgpm3 / crate::atmosphere::RHO0_KGPM3).powf(e.density_exponent);
     let alt = 1.0 - ((altitude_m - e.altitude_cutoff_m) / e.altitude_scale_m).exp();
     p.static_thrust_each_n * lapse * alt.max(0.0)
@@ -209,7 +216,9 @@ pub fn engine_full_thrust_n(p: &Params, air: &Air, altitude_m: f64) -> f64 {
 /// (k = 2, the aircraft file says where from): the top tenth of the rpm range gives a fifth of
 /// the thrust, the bottom tenth a hundredth.
 pub fn thrust_fraction(p: &Params, rpm_pct: f64) -> f64 {
-    let e = &p.data.engines;
+    let Some(e) = p.data.engines.as_ref() else {
+        return 0.0;
+    };
     let n = ((rpm_pct - e.idle_rpm_pct) / (e.max_rpm_pct - e.idle_rpm_pct)).clamp(0.0, 1.0);
     // The shipped square without a libm call (this runs at every stage); same value as powf.
     let nk = if e.thrust_rpm_exponent == 2.0 {
@@ -225,15 +234,26 @@ pub fn engine_thrust_n(p: &Params, rpm_pct: f64, full_thrust_n: f64) -> f64 {
     full_thrust_n * thrust_fraction(p, rpm_pct)
 }
 
-/// Engine rpm the throttle lever asks for, percent.
+/// Engine rpm the throttle lever asks for, percent (the fighter: the power level its gearing
+/// commands).
 pub fn commanded_rpm_pct(p: &Params, throttle: f64) -> f64 {
-    let e = &p.data.engines;
+    if let Some(f) = &p.data.f16 {
+        return crate::f16::commanded_power_pct(&f.engine, throttle);
+    }
+    let Some(e) = p.data.engines.as_ref() else {
+        return 0.0;
+    };
     e.idle_rpm_pct + (e.max_rpm_pct - e.idle_rpm_pct) * throttle.clamp(0.0, 1.0)
 }
 
 /// Throttle that gives a rpm (inverse of `commanded_rpm_pct`).
 pub fn throttle_for_rpm(p: &Params, rpm_pct: f64) -> f64 {
-    let e = &p.data.engines;
+    if let Some(f) = &p.data.f16 {
+        return crate::f16::throttle_for_power(&f.engine, rpm_pct);
+    }
+    let Some(e) = p.data.engines.as_ref() else {
+        return 0.0;
+    };
     ((rpm_pct - e.idle_rpm_pct) / (e.max_rpm_pct - e.idle_rpm_pct)).clamp(0.0, 1.0)
 }
 
@@ -290,6 +310,49 @@ fn gear_loads(
     loads
 }
 
+/// The fighter's aerodynamic loads from its tables (body axes, about the c.g.) and the
+/// coefficients the outputs report: the body-axis X and Z coefficients turned into wind-axis
+/// lift and drag in the symmetry plane.
+fn f16_aero_loads(
+    p: &Params,
+    m: &crate::f16::F16Model,
+    (alpha, beta, v, qbar): (f64, f64, f64, f64),
+    w: &DVec3,
+    surf: &PilotSurfaces,
+) -> (Coefficients, Loads) {
+    let b = p.span_m;
+    let c = p.mac_m;
+    let bc = crate::f16::body_coefficients(
+        m,
+        alpha.to_degrees(),
+        beta.to_degrees(),
+        &crate::f16::Surfaces {
+            stabilator_deg: surf.elevator_rad.to_degrees(),
+            aileron_deg: surf.aileron_rad.to_degrees(),
+            rudder_deg: surf.rudder_rad.to_degrees(),
+        },
+        w.x * b / (2.0 * v),
+        w.y * c / (2.0 * v),
+        w.z * b / (2.0 * v),
+        c / b,
+    );
+    let qs = qbar * p.wing_area_m2;
+    let (sa, ca) = alpha.sin_cos();
+    let co = Coefficients {
+        cl: bc.cx * sa - bc.cz * ca,
+        cd: -bc.cx * ca - bc.cz * sa,
+        cy: bc.cy,
+        cl_roll: bc.cl_roll,
+        cm: bc.cm,
+        cn: bc.cn,
+    };
+    let loads = Loads {
+        force_body_n: DVec3::new(bc.cx, bc.cy, bc.cz) * qs,
+        moment_body_nm: DVec3::new(bc.cl_roll * qs * b, bc.cm * qs * c, bc.cn * qs * b),
+    };
+    (co, loads)
+}
+
 /// The state derivative at one stage, with its diagnostics.
 pub fn derivative(
     p: &Params,
@@ -311,58 +374,67 @@ pub fn derivative(
     let b = p.span_m;
     let c = p.mac_m;
 
-    let yd = if sys.yaw_damper_on {
-        yaw_damper_rudder_rad(p, w.z, s.yd_lowpass_radps, ay_prev_g)
-    } else {
-        0.0
-    };
     let ctl = &p.data.controls;
-    let rudder = (surf.rudder_rad + yd).clamp(
-        -ctl.rudder_limit_deg.to_radians(),
-        ctl.rudder_limit_deg.to_radians(),
-    );
-    let inputs = AeroInputs {
-        elevator_rad: surf.elevator_rad,
-        aileron_rad: surf.aileron_rad,
-        rudder_rad: rudder,
-        stabilizer_rad: sys.stabilizer_rad,
-        flaps_deg: sys.flaps_deg,
-        gear_pos: sys.gear_pos,
-        spoilers: surf.spoilers,
-    };
-    let co = coefficients(
-        p,
-        alpha,
-        beta,
-        w.x * b / (2.0 * v),
-        w.y * c / (2.0 * v),
-        w.z * b / (2.0 * v),
-        &inputs,
-    );
-    let qs = qbar * p.wing_area_m2;
-    // Wind axes to body axes: drag along -V, side force along wind y, lift normal in the
-    // symmetry plane.
-    // sin and cos of alpha and beta from the velocity itself (no trigonometric call: this runs
-    // at every RK4 stage): alpha = atan2(w, u), beta = asin(s_b) with s_b as clamped above.
-    let uw = (air_vel_body.x * air_vel_body.x + air_vel_body.z * air_vel_body.z).sqrt();
-    let (sa, ca) = if uw > 0.0 {
-        (air_vel_body.z / uw, air_vel_body.x / uw)
-    } else {
-        (0.0, 1.0)
-    };
-    let sb = (air_vel_body.y / v).clamp(-1.0, 1.0);
-    let cb = (1.0 - sb * sb).max(0.0).sqrt();
-    let d = -co.cd * qs;
-    let y = co.cy * qs;
-    let l = -co.cl * qs;
-    let f_aero = DVec3::new(
-        ca * cb * d - ca * sb * y - sa * l,
-        sb * d + cb * y,
-        sa * cb * d - sa * sb * y + ca * l,
-    );
-    let aero = Loads {
-        force_body_n: f_aero,
-        moment_body_nm: DVec3::new(co.cl_roll * qs * b, co.cm * qs * c, co.cn * qs * b),
+    let (co, aero, rudder) = match &p.f16 {
+        None => {
+        let yd = if sys.yaw_damper_on {
+            yaw_damper_rudder_rad(p, w.z, s.yd_lowpass_radps, ay_prev_g)
+        } else {
+            0.0
+        };
+        let rudder = (surf.rudder_rad + yd).clamp(
+            -ctl.rudder_limit_deg.to_radians(),
+            ctl.rudder_limit_deg.to_radians(),
+        );
+        let inputs = AeroInputs {
+            elevator_rad: surf.elevator_rad,
+            aileron_rad: surf.aileron_rad,
+            rudder_rad: rudder,
+            stabilizer_rad: sys.stabilizer_rad,
+            flaps_deg: sys.flaps_deg,
+            gear_pos: sys.gear_pos,
+            spoilers: surf.spoilers,
+        };
+        let co = coefficients(
+            p,
+            alpha,
+            beta,
+            w.x * b / (2.0 * v),
+            w.y * c / (2.0 * v),
+            w.z * b / (2.0 * v),
+            &inputs,
+        );
+        let qs = qbar * p.wing_area_m2;
+        // Wind axes to body axes: drag along -V, side force along wind y, lift normal in the
+        // symmetry plane.
+        // sin and cos of alpha and beta from the velocity itself (no trigonometric call: this runs
+        // at every RK4 stage): alpha = atan2(w, u), beta = asin(s_b) with s_b as clamped above.
+        let uw = (air_vel_body.x * air_vel_body.x + air_vel_body.z * air_vel_body.z).sqrt();
+        let (sa, ca) = if uw > 0.0 {
+            (air_vel_body.z / uw, air_vel_body.x / uw)
+        } else {
+            (0.0, 1.0)
+        };
+        let sb = (air_vel_body.y / v).clamp(-1.0, 1.0);
+        let cb = (1.0 - sb * sb).max(0.0).sqrt();
+        let d = -co.cd * qs;
+        let y = co.cy * qs;
+        let l = -co.cl * qs;
+        let f_aero = DVec3::new(
+            ca * cb * d - ca * sb * y - sa * l,
+            sb * d + cb * y,
+            sa * cb * d - sa * sb * y + ca * l,
+        );
+        let aero = Loads {
+            force_body_n: f_aero,
+            moment_body_nm: DVec3::new(co.cl_roll * qs * b, co.cm * qs * c, co.cn * qs * b),
+        };
+            (co, aero, rudder)
+        }
+        Some(m) => {
+            let (co, aero) = f16_aero_loads(p, m, (alpha, beta, v, qbar), &w, surf);
+            (co, aero, surf.rudder_rad)
+        }
     };
 
     let wake = match env.field {
@@ -381,12 +453,31 @@ pub fn derivative(
 
     let mut thrust = Loads::default();
     let mut thrust_each = [0.0; 2];
-    let full_thrust = engine_full_thrust_n(p, &air, altitude_m);
-    for (i, te) in thrust_each.iter_mut().enumerate() {
-        *te = engine_thrust_n(p, sys.rpm_pct[i], full_thrust);
-        let f = DVec3::new(*te, 0.0, 0.0);
-        thrust.force_body_n += f;
-        thrust.moment_body_nm += p.engine_positions_body_m[i].cross(f);
+    match (&p.f16, &p.data.f16) {
+        (Some(m), Some(d)) => {
+            // One engine on the axis through the c.g. (the source's thrust line), in slot 0; its
+            // rotor's angular momentum along body x gives the gyroscopic moment -w x h.
+            let t = crate::f16::thrust_n(
+                m,
+                &d.engine,
+                sys.rpm_pct[0],
+                altitude_m,
+                v / air.speed_of_sound_mps,
+            );
+            thrust_each[0] = t;
+            thrust.force_body_n = DVec3::new(t, 0.0, 0.0);
+            let h = DVec3::new(m.engine_angular_momentum_kgm2ps, 0.0, 0.0);
+            thrust.moment_body_nm = -w.cross(h);
+        }
+        _ => {
+            let full_thrust = engine_full_thrust_n(p, &air, altitude_m);
+            for (i, te) in thrust_each.iter_mut().enumerate() {
+                *te = engine_thrust_n(p, sys.rpm_pct[i], full_thrust);
+                let f = DVec3::new(*te, 0.0, 0.0);
+                thrust.force_body_n += f;
+                thrust.moment_body_nm += p.engine_positions_body_m[i].cross(f);
+            }
+        }
     }
 
     let mut normals = [0.0; 3];

@@ -35,6 +35,9 @@ pub struct Params {
     pub gear_damping_nspm: [f64; 3],
     /// Largest distance of a wheel from the c.g., m: above this height no wheel can touch.
     pub gear_reach_m: f64,
+    /// The fighter's tables ready to interpolate (`kind = "f16_tables"`); `None` for the
+    /// derivative model.
+    pub f16: Option<crate::f16::F16Model>,
 }
 
 impl Params {
@@ -54,7 +57,13 @@ impl Params {
         );
         let gear = &data.gear;
         let k = LBF_N / FT_M;
+        let f16 = data
+            .f16
+            .as_ref()
+            .map(crate::f16::F16Model::new)
+            .transpose()?;
         Ok(Params {
+            f16,
             wing_area_m2: g.wing_area_ft2 * FT_M * FT_M,
             span_m: g.span_ft * FT_M,
             mac_m: g.mac_ft * FT_M,
@@ -63,11 +72,16 @@ impl Params {
             inertia_inv: inertia.inverse(),
             eye_body_m: ft3([g.pilot_eye_x_ft, g.pilot_eye_y_ft, g.pilot_eye_z_ft]),
             crash_points_body_m: g.crash_points_ft.iter().map(|p| ft3(*p)).collect(),
-            engine_positions_body_m: [
-                ft3(data.engines.left_engine_position_ft),
-                ft3(data.engines.right_engine_position_ft),
-            ],
-            static_thrust_each_n: data.engines.static_thrust_each_lbf * LBF_N,
+            engine_positions_body_m: data.engines.as_ref().map_or([DVec3::ZERO; 2], |e| {
+                [
+                    ft3(e.left_engine_position_ft),
+                    ft3(e.right_engine_position_ft),
+                ]
+            }),
+            static_thrust_each_n: data
+                .engines
+                .as_ref()
+                .map_or(0.0, |e| e.static_thrust_each_lbf * LBF_N),
             gear_positions_body_m: [
                 ft3(gear.nose_position_ft),
                 ft3(gear.left_main_position_ft),

@@ -100,6 +100,10 @@ pub enum TrimError {
         "no trim: Newton iteration did not converge (residual {residual:.3e} after {iterations} iterations)"
     )]
     NoConvergence { residual: f64, iterations: usize },
+    #[error(
+        "trim request: `trim_with` must be \"elevator\" for this aircraft: its stabilator is its elevator (the bare airframe has no separate trim surface)"
+    )]
+    TrimWith,
     #[error("trim request: `{field}` is {value}: expected {expected}")]
     Request {
         field: &'static str,
@@ -147,6 +151,7 @@ fn build(p: &Params, req: &TrimRequest, tas: f64, x: [f64; 3]) -> Built {
         gear_pos: if req.gear_down { 1.0 } else { 0.0 },
         rpm_pct: [rpm, rpm],
         yaw_damper_on: req.yaw_damper_on,
+        actuators_rad: [0.0; 3],
     };
     let controls = PilotControls {
         column,
@@ -169,6 +174,12 @@ fn build(p: &Params, req: &TrimRequest, tas: f64, x: [f64; 3]) -> Built {
         omega_body_radps: DVec3::ZERO,
         yd_lowpass_radps: 0.0,
     };
+    let mut systems = systems;
+    if p.f16.is_some() {
+        // The servos sit where the trimmed commands put them.
+        let surf = control_surfaces(p, 0.0, &controls, 0.0, 0.0);
+        systems.actuators_rad = [surf.elevator_rad, surf.aileron_rad, surf.rudder_rad];
+    }
     Built {
         state,
         systems,
@@ -251,9 +262,15 @@ pub fn trim(p: &Params, req: &TrimRequest) -> Result<TrimResult, TrimError> {
     let air = isa(req.runway_elevation_m + req.height_m);
     let tas = tas_from_cas_mps(req.ias_kt * KT_MPS, &air);
     let gear = if req.gear_down { 1.0 } else { 0.0 };
+    if p.f16.is_some() && req.trim_with != TrimControl::Elevator {
+        return Err(TrimError::TrimWith);
+    }
+    // The fighter's tables have no stall criterion of their own (cl_max is infinite): the
+    // Newton iteration and the surface limits decide there.
     let clmax = cl_max(p, req.flaps_deg)
-        + gear * p.data.aero.gear_down.cl0
-        + req.spoilers * p.data.aero.spoilers.cl0;
+        + p.data.aero.as_ref().map_or(0.0, |a| {
+            gear * a.gear_down.cl0 + req.spoilers * a.spoilers.cl0
+        });
     // Lift needed ignoring thrust: a quick, conservative stall check before iterating.
     let weight = p.mass_kg * G0_MPS2;
     let qs = 0.5 * air.density_kgpm3 * tas * tas * p.wing_area_m2;

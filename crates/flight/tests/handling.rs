@@ -109,7 +109,7 @@ fn approach_runs_in_the_high_70s_percent_rpm() {
     // above idle (k = 2): high 70s percent, where the linear law it replaced gave 65 %.
     let p = learjet();
     let t = trim(&p, &approach_request()).unwrap();
-    let e = &p.data.engines;
+    let e = p.data.engines.as_ref().unwrap();
     let frac = flight::model::thrust_fraction(&p, t.rpm_pct);
     let n = ((frac - e.idle_thrust_fraction) / (1.0 - e.idle_thrust_fraction))
         .powf(1.0 / e.thrust_rpm_exponent);
@@ -128,7 +128,7 @@ fn flight_idle_to_95_percent_thrust_in_about_5_s() {
     let p = learjet();
     let t = trim(&p, &approach_request()).unwrap();
     let mut systems = t.systems;
-    let idle = p.data.engines.idle_rpm_pct;
+    let idle = p.data.engines.as_ref().unwrap().idle_rpm_pct;
     systems.rpm_pct = [idle, idle];
     let rate_hz = 200.0;
     let mut ac = Aircraft::new(p.clone(), t.state, systems, 1.0 / rate_hz, 0.0);

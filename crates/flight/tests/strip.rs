@@ -456,7 +456,7 @@ fn vortex_senses_follow_the_project_convention() {
     let q_s_b = 0.5 * input.air.density_kgpm3 * 3600.0 * p.wing_area_m2 * p.span_m;
     let cl_wake = strip.increments(&input, &on_right).moment_body_nm.x / q_s_b;
     let cl_aileron =
-        p.data.aero.cl_roll_da_per_rad * p.data.controls.aileron_limit_deg.to_radians();
+        p.data.aero.as_ref().unwrap().cl_roll_da_per_rad * p.data.controls.aileron_limit_deg.to_radians();
     assert!(cl_wake.abs() > cl_aileron, "{cl_wake} vs {cl_aileron}");
 }
 
@@ -527,7 +527,7 @@ fn flaps_raise_the_stall_limit_of_the_flapped_strips() {
     let w = 60.0 * 20f64.to_radians().tan();
     let field = Uniform(DVec3::new(0.0, 0.0, -w));
     let clean = m.increments(&input, &field).force_body_n.z;
-    m.set_flaps_deg(p.data.aero.flaps.reference_deg);
+    m.set_flaps_deg(p.data.aero.as_ref().unwrap().flaps.reference_deg);
     let ic = &p.data.interaction;
     let y_flap = ic.flap_span_semispan_fraction * 0.5 * p.span_m;
     for st in m

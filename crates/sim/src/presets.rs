@@ -7,6 +7,7 @@ use thiserror::Error;
 
 pub const APPROACH_TOML: &str = include_str!("../../../config/scenarios/approach.toml");
 pub const LEARJET23_TOML: &str = include_str!("../../../config/aircraft/learjet23.toml");
+pub const F16_TOML: &str = include_str!("../../../config/aircraft/f16.toml");
 pub const GENERATORS_TOML: &str = include_str!("../../../config/wake/generators.toml");
 pub const TABLE4_TOML: &str = include_str!("../../../config/turbulence/table4.toml");
 pub const DRYDEN_TOML: &str = include_str!("../../../config/turbulence/dryden.toml");
@@ -32,12 +33,17 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "seed000-trailing",
         include_str!("../../../config/scenarios/seed000-trailing.toml"),
     ),
+    (
+        "f16-seed000-climb",
+        include_str!("../../../config/scenarios/f16-seed000-climb.toml"),
+    ),
 ];
 
 /// Embedded aircraft by name.
 pub fn aircraft_toml(name: &str) -> Option<&'static str> {
     match name {
         "learjet23" => Some(LEARJET23_TOML),
+        "f16" => Some(F16_TOML),
         _ => None,
     }
 }
@@ -51,7 +57,7 @@ pub fn scenario_toml(name: &str) -> Option<&'static str> {
 pub enum PresetError {
     #[error("no embedded scenario `{name}` (known: {known})")]
     UnknownScenario { name: String, known: String },
-    #[error("scenario `{scenario}`: unknown aircraft `{aircraft}` (embedded: learjet23)")]
+    #[error("scenario `{scenario}`: unknown aircraft `{aircraft}` (embedded: learjet23, f16)")]
     UnknownAircraft { scenario: String, aircraft: String },
     #[error("embedded {origin}: {source}")]
     Toml {
@@ -114,7 +120,11 @@ pub fn resolve_embedded_aircraft(sc: &mut Scenario) -> Result<(), PresetError> {
         scenario: sc.name.clone(),
         aircraft: sc.aircraft.clone(),
     })?;
-    let data: flight::AircraftData = parse(text, "config/aircraft/learjet23.toml")?;
+    let origin = match sc.aircraft.as_str() {
+        "f16" => "config/aircraft/f16.toml",
+        _ => "config/aircraft/learjet23.toml",
+    };
+    let data: flight::AircraftData = parse(text, origin)?;
     data.validate().map_err(ScenarioError::from)?;
     sc.aircraft_data = Some(data);
     Ok(())

@@ -328,8 +328,19 @@ impl Sim {
     }
 
     /// Maximum aileron rolling-moment coefficient at the current flap setting.
+    /// (The fighter: its tabulated aileron power at the current angle of attack, zero sideslip.)
     pub fn aileron_max_cl(&self) -> f64 {
-        let a = &self.params.data.aero;
+        let limit_deg = self.params.data.controls.aileron_limit_deg;
+        let Some(a) = self.params.data.aero.as_ref() else {
+            return match (&self.params.f16, &self.params.data.f16) {
+                (Some(m), Some(d)) => {
+                    let v = self.aircraft.state.vel_body_mps;
+                    let alpha_deg = v.z.atan2(v.x).to_degrees();
+                    (m.cl_aileron.eval(alpha_deg, 0.0) * limit_deg / d.aileron_reference_deg).abs()
+                }
+                _ => 0.0,
+            };
+        };
         let ff = self.aircraft.systems.flaps_deg / a.flaps.reference_deg;
         ((a.cl_roll_da_per_rad + ff * a.flaps.cl_roll_da_per_rad)
             * self.params.data.controls.aileron_limit_deg.to_radians())

@@ -17,7 +17,7 @@ pub enum ScenarioError {
         expected: String,
     },
     #[error(
-        "scenario: unknown aircraft `{0}` (known: learjet23, or give an inline [aircraft_data] table)"
+        "scenario: unknown aircraft `{0}` (known: learjet23, f16, or give an inline [aircraft_data] table)"
     )]
     UnknownAircraft(String),
     #[error(transparent)]

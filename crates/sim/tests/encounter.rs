@@ -138,7 +138,7 @@ fn table5_encounter_excites_all_axes_roll_dominant() {
     let cm = max(&|s| s.wake_coeffs.y);
     let cn = max(&|s| s.wake_coeffs.z);
     // Each induced moment over what its control can answer with (full deflection).
-    let a = &sim.params.data.aero;
+    let a = sim.params.data.aero.as_ref().unwrap();
     let lim = &sim.params.data.controls;
     let roll_ratio = cl / sim.aileron_max_cl();
     let pitch_ratio = cm / (a.cm_de_per_rad * lim.elevator_down_limit_deg.to_radians()).abs();

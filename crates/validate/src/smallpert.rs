@@ -20,6 +20,8 @@ pub enum SmallPertError {
         "the trim angle of attack {alpha_deg:.2} deg is in the lift break (from {break_deg:.2} deg): the linear coefficient model does not hold"
     )]
     NonlinearLift { alpha_deg: f64, break_deg: f64 },
+    #[error("the aircraft has no derivative model ([aero]): the small-perturbation check is written for one")]
+    NoDerivatives,
 }
 
 /// An eigenvalue, (real, imaginary), 1/s.
@@ -369,7 +371,7 @@ pub struct Coefficients {
 /// The coefficients of the aircraft file's linear model (STENGEL's terms with flap and gear
 /// increments) at a trim point, written out again from the file's definitions.
 pub fn coefficients(data: &AircraftData, t: &TrimPoint) -> Result<Coefficients, SmallPertError> {
-    let a = &data.aero;
+    let a = data.aero.as_ref().ok_or(SmallPertError::NoDerivatives)?;
     let f = &a.flaps;
     let ff = t.flaps_deg / f.reference_deg;
     let gear = if t.gear_down { 1.0 } else { 0.0 };

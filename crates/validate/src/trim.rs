@@ -96,7 +96,7 @@ fn independent_residuals(data: &AircraftData, t: &TrimResult, req: &TrimRequest)
     let cbar = data.geometry.mac_ft * FT;
     let qs = 0.5 * tp.density_kgpm3 * t.tas_mps * t.tas_mps * s;
     let (sa, ca) = t.alpha_rad.sin_cos();
-    let e = &data.engines;
+    let e = data.engines.as_ref().expect("the embedded Learjet has engines");
     let h_m = req.runway_elevation_m + req.height_m;
     let n = ((t.rpm_pct - e.idle_rpm_pct) / (e.max_rpm_pct - e.idle_rpm_pct)).clamp(0.0, 1.0);
     let frac =
@@ -159,13 +159,12 @@ pub fn checks() -> Vec<Check> {
                      (CL_ds x {:.2} deg, about {:.2} deg of alpha) and rounds CL. Tolerance \
                      0.5 deg covers that term.",
                     t.stabilizer_rad.to_degrees(),
-                    {
-                        let a = &data.aero;
+                    data.aero.as_ref().map_or(f64::NAN, |a| {
                         let ff = 38.0 / a.flaps.reference_deg;
                         -((a.cl_ds_per_rad + ff * a.flaps.cl_ds_per_rad) * t.stabilizer_rad
                             / (a.cl_alpha_per_rad + ff * a.flaps.cl_alpha_per_rad))
                             .to_degrees()
-                    }
+                    })
                 )),
             );
             out.push(

@@ -77,7 +77,7 @@ fn resolve_aircraft(sc: &mut Scenario, dir: Option<&Path>) -> Result<()> {
         (read_text(&p)?, p.display().to_string())
     } else {
         bail!(
-            "scenario `{}`: unknown aircraft `{}`: expected `learjet23` or a path to an aircraft .toml file",
+            "scenario `{}`: unknown aircraft `{}`: expected `learjet23`, `f16` or a path to an aircraft .toml file",
             sc.name,
             sc.aircraft
         );

@@ -385,7 +385,8 @@ impl Layout {
             wing_section_cl_max: ic.wing_section_cl_max,
             wing_section_cl0_flaps_increment: ic.wing_section_cl0_flaps_increment,
             wing_section_cl_max_flaps_increment: ic.wing_section_cl_max_flaps_increment,
-            flaps_reference_deg: p.data.aero.flaps.reference_deg,
+            // An aircraft without the derivative model has no flaps: any positive reference.
+            flaps_reference_deg: p.data.aero.as_ref().map_or(1.0, |a| a.flaps.reference_deg),
             flaps_deg: 0.0,
             wing_area_m2: p.wing_area_m2,
             span_m: p.span_m,

@@ -1,0 +1,500 @@
+//! The F-16-class fighter's bare airframe: the NASA TP-1538 wind-tunnel tables as Stevens & Lewis
+//! condensed them (body-axis force and moment coefficients against alpha, sideslip and the
+//! surfaces, damping derivatives against alpha) and their F100 afterburning turbofan with its
+//! power lag. Every number comes from the `[f16]` section of the aircraft file
+//! (`config/aircraft/f16.toml`), which says where each table is from.
+//!
+//! The source interpolates linearly and extrapolates one interval past its edges; here tables
+//! clamp at their edges as every table of wakesim does (`crate::table`). Inside the tables the two
+//! agree to the last bit of the arithmetic; outside (alpha beyond -10..45 deg, stabilator beyond
+//! +-24 deg) the source's numbers are extrapolations of no more authority.
+
+use crate::error::AircraftDataError;
+use crate::table::Table1;
+use serde::{Deserialize, Serialize};
+
+/// A table of `values[row][column]` over two strictly increasing breakpoint lists, as the file
+/// holds it: columns are angle of attack (deg), rows the second variable that the table's name
+/// and comment give (stabilator or sideslip, deg).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    pub row_deg: Vec<f64>,
+    pub values: Vec<Vec<f64>>,
+}
+
+/// A 2-D table ready to interpolate: bilinear, clamped at the edges.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2 {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// Row-major, `v[iy * xs.len() + ix]`.
+    v: Vec<f64>,
+}
+
+/// Index of the interval of `xs` that holds `x` and the fraction within it, clamped to the ends.
+/// On a breakpoint the fraction is exactly 0 at that breakpoint's index, so that the table gives
+/// the tabulated number itself there, to the bit.
+fn locate(xs: &[f64], x: f64) -> (usize, f64) {
+    let n = xs.len();
+    if n == 1 || x <= xs[0] {
+        return (0, 0.0);
+    }
+    if x >= xs[n - 1] {
+        return (n - 1, 0.0);
+    }
+    let mut i = 1;
+    while xs[i] <= x {
+        i += 1;
+    }
+    (i - 1, (x - xs[i - 1]) / (xs[i] - xs[i - 1]))
+}
+
+fn increasing(field: &str, xs: &[f64]) -> Result<(), AircraftDataError> {
+    if xs.is_empty() || xs.iter().any(|x| !x.is_finite()) || xs.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(AircraftDataError {
+            field: field.to_string(),
+            value: format!("{xs:?}"),
+            expected: "finite breakpoints, strictly increasing".into(),
+        });
+    }
+    Ok(())
+}
+
+impl Table2 {
+    pub fn new(field: &str, xs: &[f64], grid: &Grid) -> Result<Table2, AircraftDataError> {
+        increasing(&format!("{field}.row_deg"), &grid.row_deg)?;
+        let shape_ok = grid.values.len() == grid.row_deg.len()
+            && grid.values.iter().all(|r| r.len() == xs.len())
+            && grid.values.iter().flatten().all(|v| v.is_finite());
+        if !shape_ok {
+            return Err(AircraftDataError {
+                field: format!("{field}.values"),
+                value: format!(
+                    "{} rows of lengths {:?}",
+                    grid.values.len(),
+                    grid.values.iter().map(Vec::len).collect::<Vec<_>>()
+                ),
+                expected: format!(
+                    "{} rows (one per row_deg) of {} finite numbers (one per alpha_deg)",
+                    grid.row_deg.len(),
+                    xs.len()
+                ),
+            });
+        }
+        Ok(Table2 {
+            xs: xs.to_vec(),
+            ys: grid.row_deg.clone(),
+            v: grid.values.iter().flatten().copied().collect(),
+        })
+    }
+
+    /// A table of one row (a function of x alone).
+    pub fn row(field: &str, xs: &[f64], ys: &[f64]) -> Result<Table2, AircraftDataError> {
+        Table2::new(
+            field,
+            xs,
+            &Grid {
+                row_deg: vec![0.0],
+                values: vec![ys.to_vec()],
+            },
+        )
+    }
+
+    /// Bilinear interpolation at (x, y), clamped at the table's edges.
+    pub fn eval(&self, x: f64, y: f64) -> f64 {
+        let nx = self.xs.len();
+        let (ix, fx) = locate(&self.xs, x);
+        let (iy, fy) = locate(&self.ys, y);
+        let at = |i: usize, j: usize| self.v[j * nx + i];
+        let ix1 = (ix + 1).min(nx - 1);
+        let iy1 = (iy + 1).min(self.ys.len() - 1);
+        // Convex weights: exact at the breakpoints (a weight of 0 drops a term altogether).
+        let v0 = (1.0 - fx) * at(ix, iy) + fx * at(ix1, iy);
+        let v1 = (1.0 - fx) * at(ix, iy1) + fx * at(ix1, iy1);
+        (1.0 - fy) * v0 + fy * v1
+    }
+}
+
+/// The nine damping derivatives of the source against alpha, per unit of the non-dimensional
+/// rates `q c/2V`, `p b/2V`, `r b/2V`.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DampingData {
+    pub cx_qhat: Vec<f64>,
+    pub cy_rhat: Vec<f64>,
+    pub cy_phat: Vec<f64>,
+    pub cz_qhat: Vec<f64>,
+    pub cl_rhat: Vec<f64>,
+    pub cl_phat: Vec<f64>,
+    pub cm_qhat: Vec<f64>,
+    pub cn_rhat: Vec<f64>,
+    pub cn_phat: Vec<f64>,
+}
+
+/// The engine: throttle gearing, power lag and the thrust tables (idle, military, maximum
+/// afterburner) against altitude and Mach.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EngineData {
+    /// Throttle position where the gearing changes slope (the afterburner detent).
+    pub throttle_detent: f64,
+    /// Power command per unit throttle below the detent, percent.
+    pub gearing_low_pct: f64,
+    /// Power command per unit throttle above the detent and its offset, percent.
+    pub gearing_high_pct: f64,
+    pub gearing_high_offset_pct: f64,
+    /// Power level at which the afterburner lights, percent (50: military power).
+    pub afterburner_pct: f64,
+    /// Reciprocal time constant with the afterburner lit, 1/s.
+    pub afterburner_rtau_per_s: f64,
+    /// The power the core aims at while the afterburner lights (above) or cuts out (below), %.
+    pub light_target_pct: f64,
+    pub cut_target_pct: f64,
+    /// Reciprocal time constant of the core against the power step still to go, [% , 1/s].
+    #[serde(serialize_with = "crate::config::ser_table")]
+    pub core_rtau_table_pct_per_s: Table1,
+    pub altitude_ft: Vec<f64>,
+    pub mach: Vec<f64>,
+    /// Thrust, lbf, rows altitude, columns Mach.
+    pub idle_thrust_lbf: Vec<Vec<f64>>,
+    pub military_thrust_lbf: Vec<Vec<f64>>,
+    pub max_thrust_lbf: Vec<Vec<f64>>,
+    /// Angular momentum of the engine's rotor along body x, slug ft^2/s (gyroscopic moments).
+    pub angular_momentum_slugft2ps: f64,
+}
+
+/// Surface actuators: rate limits, deg/s, and their lag (the position limits are the
+/// `[controls]` surface limits).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorData {
+    pub stabilator_rate_limit_dps: f64,
+    pub aileron_rate_limit_dps: f64,
+    pub rudder_rate_limit_dps: f64,
+    /// First-order lag of every actuator, s.
+    pub time_constant_s: f64,
+}
+
+/// The `[f16]` section of an aircraft file.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct F16Data {
+    /// Moment reference of the tables and the c.g., fractions of the MAC aft of its leading edge.
+    pub reference_xcg_mac: f64,
+    pub xcg_mac: f64,
+    /// Angle-of-attack breakpoints of every table, deg.
+    pub alpha_deg: Vec<f64>,
+    pub cx: Grid,
+    pub cm: Grid,
+    pub cz_alpha: Vec<f64>,
+    /// CZ's sideslip factor `1 - (beta_deg / cz_beta_scale_deg)^2` (the source's 57.3).
+    pub cz_beta_scale_deg: f64,
+    pub cz_per_stabilator_deg: f64,
+    pub cy_per_beta_deg: f64,
+    pub cy_per_aileron_deg: f64,
+    pub cy_per_rudder_deg: f64,
+    /// Reference deflections by which the source divides the aileron and rudder tables.
+    pub aileron_reference_deg: f64,
+    pub rudder_reference_deg: f64,
+    /// Rolling and yawing moment against alpha and |beta| (antisymmetric in beta).
+    pub cl_beta: Grid,
+    pub cn_beta: Grid,
+    /// Control power per reference deflection against alpha and beta.
+    pub cl_aileron: Grid,
+    pub cl_rudder: Grid,
+    pub cn_aileron: Grid,
+    pub cn_rudder: Grid,
+    pub damping: DampingData,
+    pub engine: EngineData,
+    pub actuators: ActuatorData,
+}
+
+/// The `[f16]` data ready for the hot path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct F16Model {
+    pub cx: Table2,
+    pub cm: Table2,
+    /// CZ against alpha (one row: evaluate at y = 0).
+    pub cz: Table2,
+    pub cl_beta: Table2,
+    pub cn_beta: Table2,
+    pub cl_aileron: Table2,
+    pub cl_rudder: Table2,
+    pub cn_aileron: Table2,
+    pub cn_rudder: Table2,
+    /// The nine damping tables in the source's order: CXq, CYr, CYp, CZq, Clr, Clp, Cmq, Cnr, Cnp
+    /// (one row each: evaluate at y = 0).
+    pub damping: [Table2; 9],
+    pub idle: Table2,
+    pub military: Table2,
+    pub max: Table2,
+    pub cz_beta_scale_deg: f64,
+    pub cz_per_stabilator_deg: f64,
+    pub cy_per_beta_deg: f64,
+    pub cy_per_aileron_deg: f64,
+    pub cy_per_rudder_deg: f64,
+    pub aileron_reference_deg: f64,
+    pub rudder_reference_deg: f64,
+    /// `reference_xcg_mac - xcg_mac`: the c.g. ahead of the reference, MACs.
+    pub cg_shift_mac: f64,
+    pub engine_angular_momentum_kgm2ps: f64,
+}
+
+fn engine_table(
+    field: &str,
+    e: &EngineData,
+    v: &[Vec<f64>],
+) -> Result<Table2, AircraftDataError> {
+    // Rows altitude, columns Mach: the grid's row variable is the altitude here.
+    Table2::new(
+        field,
+        &e.mach,
+        &Grid {
+            row_deg: e.altitude_ft.clone(),
+            values: v.to_vec(),
+        },
+    )
+}
+
+impl F16Model {
+    pub fn new(d: &F16Data) -> Result<F16Model, AircraftDataError> {
+        increasing("f16.alpha_deg", &d.alpha_deg)?;
+        let a = &d.alpha_deg;
+        let dm = &d.damping;
+        let e = &d.engine;
+        increasing("f16.engine.altitude_ft", &e.altitude_ft)?;
+        increasing("f16.engine.mach", &e.mach)?;
+        for (f, v) in [
+            ("f16.cz_beta_scale_deg", d.cz_beta_scale_deg),
+            ("f16.aileron_reference_deg", d.aileron_reference_deg),
+            ("f16.rudder_reference_deg", d.rudder_reference_deg),
+            ("f16.engine.afterburner_rtau_per_s", e.afterburner_rtau_per_s),
+            (
+                "f16.actuators.stabilator_rate_limit_dps",
+                d.actuators.stabilator_rate_limit_dps,
+            ),
+            (
+                "f16.actuators.aileron_rate_limit_dps",
+                d.actuators.aileron_rate_limit_dps,
+            ),
+            (
+                "f16.actuators.rudder_rate_limit_dps",
+                d.actuators.rudder_rate_limit_dps,
+            ),
+            ("f16.actuators.time_constant_s", d.actuators.time_constant_s),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(AircraftDataError {
+                    field: f.to_string(),
+                    value: format!("{v}"),
+                    expected: "a positive number".into(),
+                });
+            }
+        }
+        if !(0.0..=1.0).contains(&e.throttle_detent) {
+            return Err(AircraftDataError {
+                field: "f16.engine.throttle_detent".into(),
+                value: format!("{}", e.throttle_detent),
+                expected: "a throttle position in 0..1".into(),
+            });
+        }
+        if e.core_rtau_table_pct_per_s.points().iter().any(|p| p[1] <= 0.0) {
+            return Err(AircraftDataError {
+                field: "f16.engine.core_rtau_table_pct_per_s".into(),
+                value: format!("{:?}", e.core_rtau_table_pct_per_s.points()),
+                expected: "positive reciprocal time constants".into(),
+            });
+        }
+        Ok(F16Model {
+            cx: Table2::new("f16.cx", a, &d.cx)?,
+            cm: Table2::new("f16.cm", a, &d.cm)?,
+            cz: Table2::row("f16.cz_alpha", a, &d.cz_alpha)?,
+            cl_beta: Table2::new("f16.cl_beta", a, &d.cl_beta)?,
+            cn_beta: Table2::new("f16.cn_beta", a, &d.cn_beta)?,
+            cl_aileron: Table2::new("f16.cl_aileron", a, &d.cl_aileron)?,
+            cl_rudder: Table2::new("f16.cl_rudder", a, &d.cl_rudder)?,
+            cn_aileron: Table2::new("f16.cn_aileron", a, &d.cn_aileron)?,
+            cn_rudder: Table2::new("f16.cn_rudder", a, &d.cn_rudder)?,
+            damping: [
+                Table2::row("f16.damping.cx_qhat", a, &dm.cx_qhat)?,
+                Table2::row("f16.damping.cy_rhat", a, &dm.cy_rhat)?,
+                Table2::row("f16.damping.cy_phat", a, &dm.cy_phat)?,
+                Table2::row("f16.damping.cz_qhat", a, &dm.cz_qhat)?,
+                Table2::row("f16.damping.cl_rhat", a, &dm.cl_rhat)?,
+                Table2::row("f16.damping.cl_phat", a, &dm.cl_phat)?,
+                Table2::row("f16.damping.cm_qhat", a, &dm.cm_qhat)?,
+                Table2::row("f16.damping.cn_rhat", a, &dm.cn_rhat)?,
+                Table2::row("f16.damping.cn_phat", a, &dm.cn_phat)?,
+            ],
+            idle: engine_table("f16.engine.idle_thrust_lbf", e, &e.idle_thrust_lbf)?,
+            military: engine_table("f16.engine.military_thrust_lbf", e, &e.military_thrust_lbf)?,
+            max: engine_table("f16.engine.max_thrust_lbf", e, &e.max_thrust_lbf)?,
+            cz_beta_scale_deg: d.cz_beta_scale_deg,
+            cz_per_stabilator_deg: d.cz_per_stabilator_deg,
+            cy_per_beta_deg: d.cy_per_beta_deg,
+            cy_per_aileron_deg: d.cy_per_aileron_deg,
+            cy_per_rudder_deg: d.cy_per_rudder_deg,
+            aileron_reference_deg: d.aileron_reference_deg,
+            rudder_reference_deg: d.rudder_reference_deg,
+            cg_shift_mac: d.reference_xcg_mac - d.xcg_mac,
+            engine_angular_momentum_kgm2ps: e.angular_momentum_slugft2ps
+                * crate::params::SLUGFT2_KGM2,
+        })
+    }
+}
+
+/// Body-axis coefficients of the source: X and Z forces (x forward, z down), side force, and
+/// rolling, pitching, yawing moments about the c.g.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BodyCoefficients {
+    pub cx: f64,
+    pub cy: f64,
+    pub cz: f64,
+    pub cl_roll: f64,
+    pub cm: f64,
+    pub cn: f64,
+}
+
+/// Surface angles in wakesim's signs (`crate::aero::AeroInputs`), deg: stabilator trailing edge
+/// down positive, aileron positive rolls right, rudder trailing edge left positive.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Surfaces {
+    pub stabilator_deg: f64,
+    pub aileron_deg: f64,
+    pub rudder_deg: f64,
+}
+
+/// The source's coefficient build-up. `phat = p b/2V`, `qhat = q c/2V`, `rhat = r b/2V`;
+/// `c_over_b` is the MAC over the span (the yawing moment's c.g. transfer).
+pub fn body_coefficients(
+    m: &F16Model,
+    alpha_deg: f64,
+    beta_deg: f64,
+    s: &Surfaces,
+    phat: f64,
+    qhat: f64,
+    rhat: f64,
+    c_over_b: f64,
+) -> BodyCoefficients {
+    let el = s.stabilator_deg;
+    // The source's aileron is positive rolling left (its Cl_da < 0): the opposite of wakesim's.
+    let ail = -s.aileron_deg;
+    let rdr = s.rudder_deg;
+    let dail = ail / m.aileron_reference_deg;
+    let drdr = rdr / m.rudder_reference_deg;
+    let b_abs = beta_deg.abs();
+    let b_sign = if beta_deg < 0.0 { -1.0 } else { 1.0 };
+    let bs = beta_deg / m.cz_beta_scale_deg;
+    let d = |i: usize| m.damping[i].eval(alpha_deg, 0.0);
+
+    let cx = m.cx.eval(alpha_deg, el) + qhat * d(0);
+    let cy = m.cy_per_beta_deg * beta_deg
+        + m.cy_per_aileron_deg * ail
+        + m.cy_per_rudder_deg * rdr
+        + rhat * d(1)
+        + phat * d(2);
+    let cz = m.cz.eval(alpha_deg, 0.0) * (1.0 - bs * bs) + m.cz_per_stabilator_deg * el + qhat * d(3);
+    let cl_roll = m.cl_beta.eval(alpha_deg, b_abs) * b_sign
+        + m.cl_aileron.eval(alpha_deg, beta_deg) * dail
+        + m.cl_rudder.eval(alpha_deg, beta_deg) * drdr
+        + rhat * d(4)
+        + phat * d(5);
+    let cm = m.cm.eval(alpha_deg, el) + qhat * d(6) + cz * m.cg_shift_mac;
+    let cn = m.cn_beta.eval(alpha_deg, b_abs) * b_sign
+        + m.cn_aileron.eval(alpha_deg, beta_deg) * dail
+        + m.cn_rudder.eval(alpha_deg, beta_deg) * drdr
+        + rhat * d(7)
+        + phat * d(8)
+        - cy * m.cg_shift_mac * c_over_b;
+    BodyCoefficients {
+        cx,
+        cy,
+        cz,
+        cl_roll,
+        cm,
+        cn,
+    }
+}
+
+/// Power level the throttle commands, percent (the source's gearing: idle to military over the
+/// first part of the travel, the afterburner beyond the detent).
+pub fn commanded_power_pct(e: &EngineData, throttle: f64) -> f64 {
+    let t = throttle.clamp(0.0, 1.0);
+    if t <= e.throttle_detent {
+        e.gearing_low_pct * t
+    } else {
+        e.gearing_high_pct * t + e.gearing_high_offset_pct
+    }
+}
+
+/// Throttle that commands a power level (inverse of `commanded_power_pct`).
+pub fn throttle_for_power(e: &EngineData, power_pct: f64) -> f64 {
+    let at_detent = e.gearing_low_pct * e.throttle_detent;
+    let t = if power_pct <= at_detent {
+        power_pct / e.gearing_low_pct
+    } else {
+        (power_pct - e.gearing_high_offset_pct) / e.gearing_high_pct
+    };
+    t.clamp(0.0, 1.0)
+}
+
+/// The power lag's target and reciprocal time constant (1/s) at a power level and command: the
+/// core follows slowly (slower for larger steps), the afterburner fast; lighting or cutting the
+/// afterburner first takes the core to the light or cut target.
+pub fn power_lag(e: &EngineData, power_pct: f64, command_pct: f64) -> (f64, f64) {
+    let ab = e.afterburner_pct;
+    let core = |target: f64| (target, e.core_rtau_table_pct_per_s.eval(target - power_pct));
+    match (command_pct >= ab, power_pct >= ab) {
+        (true, true) => (command_pct, e.afterburner_rtau_per_s),
+        (true, false) => core(e.light_target_pct),
+        (false, true) => (e.cut_target_pct, e.afterburner_rtau_per_s),
+        (false, false) => core(command_pct),
+    }
+}
+
+/// Thrust, N, at a power level (0..100 %), altitude (m) and Mach: idle to military over 0..50 %,
+/// military to maximum afterburner over 50..100 %.
+pub fn thrust_n(m: &F16Model, e: &EngineData, power_pct: f64, altitude_m: f64, mach: f64) -> f64 {
+    let h_ft = altitude_m / crate::params::FT_M;
+    let mil = m.military.eval(mach, h_ft);
+    let ab = e.afterburner_pct;
+    let lbf = if power_pct < ab {
+        let idle = m.idle.eval(mach, h_ft);
+        idle + (mil - idle) * power_pct / ab
+    } else {
+        let max = m.max.eval(mach, h_ft);
+        mil + (max - mil) * (power_pct - ab) / (100.0 - ab)
+    };
+    lbf * crate::params::LBF_N
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_hits_its_breakpoints_and_clamps() {
+        let g = Grid {
+            row_deg: vec![0.0, 10.0],
+            values: vec![vec![1.0, 2.0, 4.0], vec![3.0, 5.0, 9.0]],
+        };
+        let t = Table2::new("t", &[0.0, 5.0, 10.0], &g).unwrap();
+        assert_eq!(t.eval(5.0, 10.0), 5.0);
+        assert_eq!(t.eval(10.0, 0.0), 4.0);
+        assert_eq!(t.eval(2.5, 5.0), 0.5 * (1.5 + 4.0));
+        assert_eq!(t.eval(-99.0, 99.0), 3.0);
+        assert_eq!(t.eval(99.0, -99.0), 4.0);
+    }
+
+    #[test]
+    fn grid_rejects_a_ragged_table() {
+        let g = Grid {
+            row_deg: vec![0.0, 10.0],
+            values: vec![vec![1.0, 2.0], vec![3.0]],
+        };
+        let e = Table2::new("f16.cx", &[0.0, 5.0], &g).unwrap_err();
+        assert_eq!(e.field, "f16.cx.values");
+    }
+}
