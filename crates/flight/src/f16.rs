@@ -51,8 +51,7 @@ fn locate(xs: &[f64], x: f64) -> (usize, f64) {
 }
 
 fn increasing(field: &str, xs: &[f64]) -> Result<(), AircraftDataError> {
-    if xs.is_empty() || xs.iter().any(|x| !x.is_finite()) || xs.windows(2).any(|w| w[1] <= w[0])
-    {
+    if xs.is_empty() || xs.iter().any(|x| !x.is_finite()) || xs.windows(2).any(|w| w[1] <= w[0]) {
         return Err(AircraftDataError {
             field: field.to_string(),
             value: format!("{xs:?}"),
@@ -242,11 +241,7 @@ pub struct F16Model {
     pub engine_angular_momentum_kgm2ps: f64,
 }
 
-fn engine_table(
-    field: &str,
-    e: &EngineData,
-    v: &[Vec<f64>],
-) -> Result<Table2, AircraftDataError> {
+fn engine_table(field: &str, e: &EngineData, v: &[Vec<f64>]) -> Result<Table2, AircraftDataError> {
     // Rows altitude, columns Mach: the grid's row variable is the altitude here.
     Table2::new(
         field,
@@ -270,7 +265,10 @@ impl F16Model {
             ("f16.cz_beta_scale_deg", d.cz_beta_scale_deg),
             ("f16.aileron_reference_deg", d.aileron_reference_deg),
             ("f16.rudder_reference_deg", d.rudder_reference_deg),
-            ("f16.engine.afterburner_rtau_per_s", e.afterburner_rtau_per_s),
+            (
+                "f16.engine.afterburner_rtau_per_s",
+                e.afterburner_rtau_per_s,
+            ),
             (
                 "f16.actuators.stabilator_rate_limit_dps",
                 d.actuators.stabilator_rate_limit_dps,
@@ -300,7 +298,11 @@ impl F16Model {
                 expected: "a throttle position in 0..1".into(),
             });
         }
-        if e.core_rtau_table_pct_per_s.points().iter().any(|p| p[1] <= 0.0) {
+        if e.core_rtau_table_pct_per_s
+            .points()
+            .iter()
+            .any(|p| p[1] <= 0.0)
+        {
             return Err(AircraftDataError {
                 field: "f16.engine.core_rtau_table_pct_per_s".into(),
                 value: format!("{:?}", e.core_rtau_table_pct_per_s.points()),
@@ -366,18 +368,17 @@ pub struct Surfaces {
     pub rudder_deg: f64,
 }
 
-/// The source's coefficient build-up. `phat = p b/2V`, `qhat = q c/2V`, `rhat = r b/2V`;
+/// The source's coefficient build-up. `rates_hat` = (`p b/2V`, `q c/2V`, `r b/2V`);
 /// `c_over_b` is the MAC over the span (the yawing moment's c.g. transfer).
 pub fn body_coefficients(
     m: &F16Model,
     alpha_deg: f64,
     beta_deg: f64,
     s: &Surfaces,
-    phat: f64,
-    qhat: f64,
-    rhat: f64,
+    rates_hat: [f64; 3],
     c_over_b: f64,
 ) -> BodyCoefficients {
+    let [phat, qhat, rhat] = rates_hat;
     let el = s.stabilator_deg;
     // The source's aileron is positive rolling left (its Cl_da < 0): the opposite of wakesim's.
     let ail = -s.aileron_deg;
@@ -395,7 +396,8 @@ pub fn body_coefficients(
         + m.cy_per_rudder_deg * rdr
         + rhat * d(1)
         + phat * d(2);
-    let cz = m.cz.eval(alpha_deg, 0.0) * (1.0 - bs * bs) + m.cz_per_stabilator_deg * el + qhat * d(3);
+    let cz =
+        m.cz.eval(alpha_deg, 0.0) * (1.0 - bs * bs) + m.cz_per_stabilator_deg * el + qhat * d(3);
     let cl_roll = m.cl_beta.eval(alpha_deg, b_abs) * b_sign
         + m.cl_aileron.eval(alpha_deg, beta_deg) * dail
         + m.cl_rudder.eval(alpha_deg, beta_deg) * drdr

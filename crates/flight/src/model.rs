@@ -331,9 +331,11 @@ fn f16_aero_loads(
             aileron_deg: surf.aileron_rad.to_degrees(),
             rudder_deg: surf.rudder_rad.to_degrees(),
         },
-        w.x * b / (2.0 * v),
-        w.y * c / (2.0 * v),
-        w.z * b / (2.0 * v),
+        [
+            w.x * b / (2.0 * v),
+            w.y * c / (2.0 * v),
+            w.z * b / (2.0 * v),
+        ],
         c / b,
     );
     let qs = qbar * p.wing_area_m2;
@@ -377,58 +379,58 @@ pub fn derivative(
     let ctl = &p.data.controls;
     let (co, aero, rudder) = match &p.f16 {
         None => {
-        let yd = if sys.yaw_damper_on {
-            yaw_damper_rudder_rad(p, w.z, s.yd_lowpass_radps, ay_prev_g)
-        } else {
-            0.0
-        };
-        let rudder = (surf.rudder_rad + yd).clamp(
-            -ctl.rudder_limit_deg.to_radians(),
-            ctl.rudder_limit_deg.to_radians(),
-        );
-        let inputs = AeroInputs {
-            elevator_rad: surf.elevator_rad,
-            aileron_rad: surf.aileron_rad,
-            rudder_rad: rudder,
-            stabilizer_rad: sys.stabilizer_rad,
-            flaps_deg: sys.flaps_deg,
-            gear_pos: sys.gear_pos,
-            spoilers: surf.spoilers,
-        };
-        let co = coefficients(
-            p,
-            alpha,
-            beta,
-            w.x * b / (2.0 * v),
-            w.y * c / (2.0 * v),
-            w.z * b / (2.0 * v),
-            &inputs,
-        );
-        let qs = qbar * p.wing_area_m2;
-        // Wind axes to body axes: drag along -V, side force along wind y, lift normal in the
-        // symmetry plane.
-        // sin and cos of alpha and beta from the velocity itself (no trigonometric call: this runs
-        // at every RK4 stage): alpha = atan2(w, u), beta = asin(s_b) with s_b as clamped above.
-        let uw = (air_vel_body.x * air_vel_body.x + air_vel_body.z * air_vel_body.z).sqrt();
-        let (sa, ca) = if uw > 0.0 {
-            (air_vel_body.z / uw, air_vel_body.x / uw)
-        } else {
-            (0.0, 1.0)
-        };
-        let sb = (air_vel_body.y / v).clamp(-1.0, 1.0);
-        let cb = (1.0 - sb * sb).max(0.0).sqrt();
-        let d = -co.cd * qs;
-        let y = co.cy * qs;
-        let l = -co.cl * qs;
-        let f_aero = DVec3::new(
-            ca * cb * d - ca * sb * y - sa * l,
-            sb * d + cb * y,
-            sa * cb * d - sa * sb * y + ca * l,
-        );
-        let aero = Loads {
-            force_body_n: f_aero,
-            moment_body_nm: DVec3::new(co.cl_roll * qs * b, co.cm * qs * c, co.cn * qs * b),
-        };
+            let yd = if sys.yaw_damper_on {
+                yaw_damper_rudder_rad(p, w.z, s.yd_lowpass_radps, ay_prev_g)
+            } else {
+                0.0
+            };
+            let rudder = (surf.rudder_rad + yd).clamp(
+                -ctl.rudder_limit_deg.to_radians(),
+                ctl.rudder_limit_deg.to_radians(),
+            );
+            let inputs = AeroInputs {
+                elevator_rad: surf.elevator_rad,
+                aileron_rad: surf.aileron_rad,
+                rudder_rad: rudder,
+                stabilizer_rad: sys.stabilizer_rad,
+                flaps_deg: sys.flaps_deg,
+                gear_pos: sys.gear_pos,
+                spoilers: surf.spoilers,
+            };
+            let co = coefficients(
+                p,
+                alpha,
+                beta,
+                w.x * b / (2.0 * v),
+                w.y * c / (2.0 * v),
+                w.z * b / (2.0 * v),
+                &inputs,
+            );
+            let qs = qbar * p.wing_area_m2;
+            // Wind axes to body axes: drag along -V, side force along wind y, lift normal in the
+            // symmetry plane.
+            // sin and cos of alpha and beta from the velocity itself (no trigonometric call: this runs
+            // at every RK4 stage): alpha = atan2(w, u), beta = asin(s_b) with s_b as clamped above.
+            let uw = (air_vel_body.x * air_vel_body.x + air_vel_body.z * air_vel_body.z).sqrt();
+            let (sa, ca) = if uw > 0.0 {
+                (air_vel_body.z / uw, air_vel_body.x / uw)
+            } else {
+                (0.0, 1.0)
+            };
+            let sb = (air_vel_body.y / v).clamp(-1.0, 1.0);
+            let cb = (1.0 - sb * sb).max(0.0).sqrt();
+            let d = -co.cd * qs;
+            let y = co.cy * qs;
+            let l = -co.cl * qs;
+            let f_aero = DVec3::new(
+                ca * cb * d - ca * sb * y - sa * l,
+                sb * d + cb * y,
+                sa * cb * d - sa * sb * y + ca * l,
+            );
+            let aero = Loads {
+                force_body_n: f_aero,
+                moment_body_nm: DVec3::new(co.cl_roll * qs * b, co.cm * qs * c, co.cn * qs * b),
+            };
             (co, aero, rudder)
         }
         Some(m) => {

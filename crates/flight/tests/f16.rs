@@ -56,7 +56,9 @@ fn tables_give_the_source_values_at_their_breakpoints() {
     // Thrust, lbf: military at sea level, Mach 0; maximum at 30,000 ft, Mach 0.6; idle at
     // 10,000 ft, Mach 0.4.
     let e = &p.data.f16.as_ref().unwrap().engine;
-    let lbf = |pow: f64, h_ft: f64, mach: f64| thrust_n(m, e, pow, h_ft * 0.3048, mach) / 4.448_221_615_260_5;
+    let lbf = |pow: f64, h_ft: f64, mach: f64| {
+        thrust_n(m, e, pow, h_ft * 0.3048, mach) / 4.448_221_615_260_5
+    };
     assert!((lbf(50.0, 0.0, 0.0) - 12680.0).abs() < 1e-9);
     assert!((lbf(100.0, 30000.0, 0.6) - 9285.0).abs() < 1e-9);
     assert!((lbf(0.0, 10000.0, 0.4) - 25.0).abs() < 1e-9);
@@ -79,19 +81,20 @@ fn coefficient_build_up_follows_the_source_formulas() {
             stabilator_deg: 12.0,
             ..none()
         },
-        0.0,
-        0.0,
-        0.0,
+        [0.0; 3],
         p.mac_m / p.span_m,
     );
     let cz = -0.731 * (1.0 - (5.0f64 / 57.3).powi(2)) - 0.19 * 12.0 / 25.0;
     assert!((c.cz - cz).abs() < 1e-12, "{} vs {cz}", c.cz);
     // Sideslip: CY = -0.02 beta; Cl and Cn antisymmetric in beta.
     assert!((c.cy + 0.1).abs() < 1e-12);
-    let neg = body_coefficients(m, 10.0, -5.0, &none(), 0.0, 0.0, 0.0, 0.3);
-    let pos = body_coefficients(m, 10.0, 5.0, &none(), 0.0, 0.0, 0.0, 0.3);
+    let neg = body_coefficients(m, 10.0, -5.0, &none(), [0.0; 3], 0.3);
+    let pos = body_coefficients(m, 10.0, 5.0, &none(), [0.0; 3], 0.3);
     assert_eq!(neg.cl_roll, -pos.cl_roll);
-    assert!(pos.cl_roll < 0.0, "dihedral effect: positive sideslip rolls left");
+    assert!(
+        pos.cl_roll < 0.0,
+        "dihedral effect: positive sideslip rolls left"
+    );
     assert!(pos.cn > 0.0, "weathercock stability");
 }
 
@@ -99,7 +102,7 @@ fn coefficient_build_up_follows_the_source_formulas() {
 fn surfaces_have_wakesims_signs() {
     let p = f16();
     let m = p.f16.as_ref().unwrap();
-    let at = |s: Surfaces| body_coefficients(m, 5.0, 0.0, &s, 0.0, 0.0, 0.0, 0.38);
+    let at = |s: Surfaces| body_coefficients(m, 5.0, 0.0, &s, [0.0; 3], 0.38);
     let base = at(none());
     let ail = at(Surfaces {
         aileron_deg: 10.0,
@@ -110,12 +113,18 @@ fn surfaces_have_wakesims_signs() {
         rudder_deg: 10.0,
         ..none()
     });
-    assert!(rud.cn < base.cn && rud.cy > base.cy, "positive rudder (TE left) yaws left");
+    assert!(
+        rud.cn < base.cn && rud.cy > base.cy,
+        "positive rudder (TE left) yaws left"
+    );
     let el = at(Surfaces {
         stabilator_deg: 5.0,
         ..none()
     });
-    assert!(el.cm < base.cm, "stabilator trailing edge down pitches nose down");
+    assert!(
+        el.cm < base.cm,
+        "stabilator trailing edge down pitches nose down"
+    );
 }
 
 #[test]
@@ -128,7 +137,11 @@ fn trims_at_the_seed000_follower_condition() {
     // A 9,300 kg fighter at q 18.6 kPa on 27.9 m^2 needs CL ~0.18: a few degrees of alpha.
     assert!((1.0..6.0).contains(&alpha), "alpha {alpha}");
     assert!(el.abs() < 10.0, "stabilator {el}");
-    assert!((0.0..0.77).contains(&t.throttle), "below military power: {}", t.throttle);
+    assert!(
+        (0.0..0.77).contains(&t.throttle),
+        "below military power: {}",
+        t.throttle
+    );
     assert!(t.thrust_total_n > 0.0);
     // Steady climb: the flight path is the one asked for, the load factor cos(gamma).
     assert!((t.gamma_rad.to_degrees() - 5.0).abs() < 1e-6);
@@ -148,13 +161,19 @@ fn the_bare_airframe_is_unstable_in_pitch_at_the_seed000_condition() {
         stabilator_deg: t.elevator_rad.to_degrees(),
         ..none()
     };
-    let cm = |a: f64| body_coefficients(m, a, 0.0, &el, 0.0, 0.0, 0.0, 0.38).cm;
+    let cm = |a: f64| body_coefficients(m, a, 0.0, &el, [0.0; 3], 0.38).cm;
     let cm_alpha = (cm(alpha + 0.1) - cm(alpha - 0.1)) / 0.2;
-    assert!(cm_alpha > 0.0, "Cm_alpha {cm_alpha} per deg: statically unstable");
+    assert!(
+        cm_alpha > 0.0,
+        "Cm_alpha {cm_alpha} per deg: statically unstable"
+    );
     let lin = linearize(&p, &t);
     let roots =
         flight::linear::polynomial_roots(&flight::linear::characteristic_polynomial(&lin.a_lon));
-    let divergent: Vec<_> = roots.iter().filter(|r| r.re > 0.0 && r.im.abs() < 1e-9).collect();
+    let divergent: Vec<_> = roots
+        .iter()
+        .filter(|r| r.re > 0.0 && r.im.abs() < 1e-9)
+        .collect();
     assert_eq!(divergent.len(), 1, "one real unstable root: {roots:?}");
     assert!(divergent[0].re > 0.1, "doubling within seconds: {roots:?}");
 }
@@ -173,7 +192,11 @@ fn open_loop_the_trim_holds_until_the_instability_grows() {
     assert!((after.alpha_rad - first.alpha_rad).abs().to_degrees() < 0.01);
     assert!((after.nz_g - first.nz_g).abs() < 1e-3);
     // A steady climb: the body-axis load factor is cos(theta) (the lift load factor cos(gamma)).
-    assert!((first.nz_g - t.theta_rad.cos()).abs() < 1e-6, "climb at 1 g: {}", first.nz_g);
+    assert!(
+        (first.nz_g - t.theta_rad.cos()).abs() < 1e-6,
+        "climb at 1 g: {}",
+        first.nz_g
+    );
 }
 
 #[test]
@@ -195,7 +218,11 @@ fn servos_are_rate_limited() {
         (ac.systems.actuators_rad[1] - start[1]).to_degrees(),
     ];
     // 0.1 s at 60 deg/s and 80 deg/s, toward 25 deg up and 21.5 deg right.
-    assert!((moved[0] + 6.0).abs() < 1e-9, "stabilator moved {}", moved[0]);
+    assert!(
+        (moved[0] + 6.0).abs() < 1e-9,
+        "stabilator moved {}",
+        moved[0]
+    );
     assert!((moved[1] - 8.0).abs() < 1e-9, "aileron moved {}", moved[1]);
     for _ in 0..200 {
         ac.step(&full_back, &TickInputs::default());

@@ -455,8 +455,8 @@ fn vortex_senses_follow_the_project_convention() {
     // encounter exceeds the full-aileron rolling moment (Cl_da x 18 deg).
     let q_s_b = 0.5 * input.air.density_kgpm3 * 3600.0 * p.wing_area_m2 * p.span_m;
     let cl_wake = strip.increments(&input, &on_right).moment_body_nm.x / q_s_b;
-    let cl_aileron =
-        p.data.aero.as_ref().unwrap().cl_roll_da_per_rad * p.data.controls.aileron_limit_deg.to_radians();
+    let cl_aileron = p.data.aero.as_ref().unwrap().cl_roll_da_per_rad
+        * p.data.controls.aileron_limit_deg.to_radians();
     assert!(cl_wake.abs() > cl_aileron, "{cl_wake} vs {cl_aileron}");
 }
 

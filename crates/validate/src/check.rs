@@ -18,6 +18,7 @@ pub enum Group {
     Washout,
     Motion,
     Determinism,
+    Fighter,
 }
 
 impl Group {
@@ -35,6 +36,7 @@ impl Group {
             Group::Washout => "Motion washout",
             Group::Motion => "Motion envelope",
             Group::Determinism => "Determinism",
+            Group::Fighter => "The fighter's bare airframe (F-16 tables)",
         }
     }
 }

@@ -60,7 +60,11 @@ fn small_step_tau_s(p: &Arc<Params>, rpm_pct: f64) -> f64 {
 
 pub fn checks() -> Vec<Check> {
     let p = Arc::new(params_at_weight(None));
-    let e = p.data.engines.as_ref().expect("the embedded Learjet has engines");
+    let e = p
+        .data
+        .engines
+        .as_ref()
+        .expect("the embedded Learjet has engines");
     let mut out = Vec::new();
     match trim(&p, &request(120.0, -3.0, 40.0, true)) {
         Ok(t) => out.push(
@@ -153,7 +157,13 @@ mod tests {
         // The spool table is flat above 100 %: a step from 100 % to 101 % commands beyond the
         // top of the throttle, so take 98 -> 99 % where tau varies by 1.3 % across the step.
         let p = Arc::new(params_at_weight(None));
-        let tau_table = p.data.engines.as_ref().unwrap().spool_tau_table_pct_s.eval(98.5);
+        let tau_table = p
+            .data
+            .engines
+            .as_ref()
+            .unwrap()
+            .spool_tau_table_pct_s
+            .eval(98.5);
         let tau = small_step_tau_s(&p, 98.0);
         assert!((tau / tau_table - 1.0).abs() < 0.02, "{tau} vs {tau_table}");
     }

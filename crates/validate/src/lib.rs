@@ -12,6 +12,7 @@ pub mod check;
 pub mod determinism;
 pub mod encounter;
 pub mod engine;
+pub mod fighter;
 pub mod figures;
 pub mod interaction;
 pub mod modes;
@@ -120,6 +121,11 @@ pub fn registry() -> Vec<Entry> {
             id: "seed000",
             quick: true,
             run: seed000::checks,
+        },
+        Entry {
+            id: "fighter",
+            quick: true,
+            run: fighter::checks,
         },
     ]
 }

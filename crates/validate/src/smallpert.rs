@@ -20,7 +20,9 @@ pub enum SmallPertError {
         "the trim angle of attack {alpha_deg:.2} deg is in the lift break (from {break_deg:.2} deg): the linear coefficient model does not hold"
     )]
     NonlinearLift { alpha_deg: f64, break_deg: f64 },
-    #[error("the aircraft has no derivative model ([aero]): the small-perturbation check is written for one")]
+    #[error(
+        "the aircraft has no derivative model ([aero]): the small-perturbation check is written for one"
+    )]
     NoDerivatives,
 }
 

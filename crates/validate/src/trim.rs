@@ -96,7 +96,10 @@ fn independent_residuals(data: &AircraftData, t: &TrimResult, req: &TrimRequest)
     let cbar = data.geometry.mac_ft * FT;
     let qs = 0.5 * tp.density_kgpm3 * t.tas_mps * t.tas_mps * s;
     let (sa, ca) = t.alpha_rad.sin_cos();
-    let e = data.engines.as_ref().expect("the embedded Learjet has engines");
+    let e = data
+        .engines
+        .as_ref()
+        .expect("the embedded Learjet has engines");
     let h_m = req.runway_elevation_m + req.height_m;
     let n = ((t.rpm_pct - e.idle_rpm_pct) / (e.max_rpm_pct - e.idle_rpm_pct)).clamp(0.0, 1.0);
     let frac =
