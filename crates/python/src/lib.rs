@@ -300,7 +300,10 @@ pub fn wake_loads(s: &Sample) -> Vec<(&'static str, Option<f64>)> {
             "core_dist_m",
             s.core_dist_m.is_finite().then_some(s.core_dist_m),
         ),
-        ("vortex_frozen", Some(if s.vortex_frozen { 1.0 } else { 0.0 })),
+        (
+            "vortex_frozen",
+            Some(if s.vortex_frozen { 1.0 } else { 0.0 }),
+        ),
     ]
 }
 
@@ -524,7 +527,10 @@ mod tests {
         let e = load_scenario("no-such-scenario").err().unwrap();
         assert!(!e.is_io());
         let m = e.to_string();
-        assert!(m.contains("no-such-scenario") && m.contains("approach"), "{m}");
+        assert!(
+            m.contains("no-such-scenario") && m.contains("approach"),
+            "{m}"
+        );
     }
 
     #[test]
@@ -565,7 +571,11 @@ mod tests {
         assert_eq!(s.controls.wheel, 0.5);
         // Right wheel held: the aircraft banks right.
         s.step(400);
-        let phi = state(&s.sim).iter().find(|(n, _)| *n == "phi_rad").unwrap().1;
+        let phi = state(&s.sim)
+            .iter()
+            .find(|(n, _)| *n == "phi_rad")
+            .unwrap()
+            .1;
         assert!(phi > 0.05, "bank {phi} rad");
     }
 
