@@ -7,12 +7,7 @@ use wakesim_e2e::*;
 /// A small campaign: the shipped sweep with one Table V cell, both vortices, no turbulence,
 /// VFR and 2 replicates (8 runs).
 fn small() -> String {
-    let full = include_str!("../config/campaigns/table5-sweep.toml");
-    let head = &full[..full.find("[factors]").unwrap()];
-    let tail = &full[full.find("[timing]").unwrap()..];
-    format!(
-        "{head}[factors]\nvortex = [\"left\", \"right\"]\nturbulence = [\"none\"]\nrules = [\"vfr\"]\nreplicates = 2\nno_encounter_share = 0.0\n\n[[cells]]\ngamma0_m2ps = 139.4\npsi_wv_deg = [-15.0, 15.0]\ntheta_wv_deg = 0.0\nnominal_heights_ft = [300.0]\n\n{tail}"
-    )
+    one_cell_campaign(2)
 }
 
 #[test]
@@ -106,22 +101,30 @@ fn bad_campaign_and_corrupt_results_are_clear_errors() {
     assert!(stderr(&o).contains("results.csv"), "{}", stderr(&o));
 }
 
+/// `campaign fly` of `two.toml` with the pilot model into `s`.
+const PILOT_MODEL_FLY: [&str; 8] = [
+    "campaign",
+    "fly",
+    "two.toml",
+    "--pilot",
+    "A",
+    "--out",
+    "s",
+    "--pilot-model",
+];
+
+/// The two-run campaign flown by the pilot model into `s`, answered by script.
+fn fly_two_runs_with_the_pilot_model(dir: &std::path::Path) -> std::process::Output {
+    fs::write(dir.join("two.toml"), two_run_campaign()).unwrap();
+    let o = wakesim_stdin(dir, &PILOT_MODEL_FLY, TWO_RUN_ANSWERS, &[]);
+    assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
+    o
+}
+
 #[test]
 fn campaign_fly_with_the_pilot_model_rates_both_runs_and_resumes_done() {
     let d = tempfile::tempdir().unwrap();
-    fs::write(d.path().join("two.toml"), two_run_campaign()).unwrap();
-    let args = [
-        "campaign",
-        "fly",
-        "two.toml",
-        "--pilot",
-        "A",
-        "--out",
-        "s",
-        "--pilot-model",
-    ];
-    let o = wakesim_stdin(d.path(), &args, TWO_RUN_ANSWERS, &[]);
-    assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
+    let o = fly_two_runs_with_the_pilot_model(d.path());
     assert!(
         stdout(&o).contains("Campaign complete: 2 runs rated"),
         "{}",
@@ -139,7 +142,7 @@ fn campaign_fly_with_the_pilot_model_rates_both_runs_and_resumes_done() {
         assert!(dir.join("result.json").exists());
     }
     // Resuming a complete session flies nothing and asks nothing.
-    let o = wakesim_stdin(d.path(), &args, "", &[]);
+    let o = wakesim_stdin(d.path(), &PILOT_MODEL_FLY, "", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("2 done"), "{}", stdout(&o));
 }
@@ -152,18 +155,7 @@ fn sweep_and_campaign_fly_pilot_model_agree_run_by_run() {
     fs::write(d.path().join("two.toml"), two_run_campaign()).unwrap();
     let o = wakesim(d.path(), &["sweep", "two.toml", "--out", "sw"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let args = [
-        "campaign",
-        "fly",
-        "two.toml",
-        "--pilot",
-        "A",
-        "--out",
-        "s",
-        "--pilot-model",
-    ];
-    let o = wakesim_stdin(d.path(), &args, TWO_RUN_ANSWERS, &[]);
-    assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
+    fly_two_runs_with_the_pilot_model(d.path());
     let results = fs::read_to_string(d.path().join("sw/results.csv")).unwrap();
     let mut lines = results.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -255,4 +247,52 @@ fn a_sweep_directory_is_locked_while_written_and_a_killed_sweep_resumes() {
     let o = wakesim(d.path(), &["analyze", "s", "--out", "r", "--no-history"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+}
+
+/// `wakesim run` and `campaign fly --pilot-model` write their run directories with the one run
+/// writer: the same files, and summaries that read into the one summary type (the pilot-model
+/// run's with who flew it and the end rules' verdict, equal to its rated outcome).
+#[test]
+fn run_and_campaign_fly_pilot_model_write_the_same_run_directory() {
+    let d = tempfile::tempdir().unwrap();
+    let o = wakesim(d.path(), &["run", "--duration-s", "2", "--out", "r"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fly_two_runs_with_the_pilot_model(d.path());
+    let files = |dir: &std::path::Path| {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            // What the session adds after the flight: the pilot's answers and the rated result.
+            .filter(|n| n != "answers.json" && n != "result.json")
+            .collect();
+        v.sort();
+        v
+    };
+    let run_dir = d.path().join("r");
+    let mut expected: Vec<String> = rundir::RUN_FILES.iter().map(|s| s.to_string()).collect();
+    expected.sort();
+    assert_eq!(files(&run_dir), expected);
+    let run: sim::summary::Summary<campaign::Outcome> = rundir::read_summary(&run_dir).unwrap();
+    assert_eq!((run.flown_by, run.decided_outcome), (None, None));
+    for i in 0..2 {
+        let dir = d.path().join(format!("s/runs/run-{i:05}"));
+        assert_eq!(files(&dir), expected, "run {i}");
+        let s: sim::summary::Summary<campaign::Outcome> = rundir::read_summary(&dir).unwrap();
+        assert_eq!(
+            s.flown_by.as_deref(),
+            Some("pilot model (headless, --pilot-model)")
+        );
+        let rated: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.join("result.json")).unwrap()).unwrap();
+        assert_eq!(
+            s.decided_outcome.map(|o| o.as_str()),
+            rated["result"]["outcome"].as_str(),
+            "run {i}"
+        );
+        assert_eq!(s.scenario_sha256.len(), 64);
+        assert!(s.extra.contains_key("min_core_dist_m"), "encounter metrics");
+        // The washout was computed: the cab's commands are recorded.
+        let motion = fs::read_to_string(dir.join("motion.csv")).unwrap();
+        assert_eq!(motion.lines().count() as u64, s.ticks + 1, "run {i}");
+    }
 }

@@ -222,7 +222,44 @@ fn corrupt_recording_is_rejected_on_replay() {
     let o = wakesim(d.path(), &["replay", "a", "--out", "b"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("inputs.csv:"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("SHA-256"), "{}", stderr(&o));
     assert!(!d.path().join("b").exists());
+}
+
+#[test]
+fn an_edited_recording_is_refused_on_replay_even_when_it_still_parses() {
+    let d = tmp();
+    let o = wakesim(d.path(), &["run", "--duration-s", "1", "--out", "a"]);
+    assert!(o.status.success());
+    // One control value changed: still a valid inputs file, but not the recorded one.
+    let p = d.path().join("a/inputs.csv");
+    let text = fs::read_to_string(&p).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let last = lines.last().unwrap().clone();
+    let mut f: Vec<&str> = last.split(',').collect();
+    f[2] = "0.01";
+    lines.pop();
+    lines.push(f.join(","));
+    fs::write(&p, lines.join("\n") + "\n").unwrap();
+    let o = wakesim(d.path(), &["replay", "a", "--out", "b"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("edited"), "{}", stderr(&o));
+    assert!(!d.path().join("b").exists());
+    // The same for the scenario, and for a recording without its summary.
+    let o = wakesim(d.path(), &["run", "--duration-s", "1", "--out", "c"]);
+    assert!(o.status.success());
+    let sp = d.path().join("c/scenario.toml");
+    let sc = fs::read_to_string(&sp).unwrap();
+    fs::write(&sp, format!("{sc}\n# a note\n")).unwrap();
+    let o = wakesim(d.path(), &["replay", "c", "--out", "e"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("scenario.toml"), "{}", stderr(&o));
+    fs::write(&sp, sc).unwrap();
+    fs::remove_file(d.path().join("c/summary.json")).unwrap();
+    let o = wakesim(d.path(), &["replay", "c", "--out", "e"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("summary.json"), "{}", stderr(&o));
+    assert!(!d.path().join("e").exists());
 }
 
 #[test]
@@ -271,4 +308,27 @@ fn validate_quick_writes_a_passing_report_and_refuses_a_used_out_dir() {
     assert!(json.as_array().unwrap().len() >= 30);
     let o = wakesim(d.path(), &["validate", "--quick", "--out", "v"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// `wakesim render` reads the cockpit's columns by name once from the header: a recording
+/// without one is refused before any rendering, naming the file and the column (exit 2).
+#[test]
+fn render_refuses_a_timeseries_without_a_cockpit_column() {
+    let d = tmp();
+    let o = wakesim(d.path(), &["run", "--duration-s", "0.5", "--out", "a"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = d.path().join("a/timeseries.csv");
+    let text = fs::read_to_string(&p).unwrap();
+    fs::write(&p, text.replacen(",ias_ind_kt,", ",ias_kt_typo,", 1)).unwrap();
+    let o = wakesim(
+        d.path(),
+        &["render", "a", "--at-s", "0.1", "--out", "f.png"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("timeseries.csv") && e.contains("`ias_ind_kt`"),
+        "{e}"
+    );
+    assert!(!d.path().join("f.png").exists());
 }

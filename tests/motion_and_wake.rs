@@ -81,12 +81,15 @@ fn motion_packets_round_trip_through_motion_listen() {
             "--count",
             "400",
             "--quiet",
+            "--platform",
+            "generic-6-6",
         ])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(500));
+    let t0 = std::time::Instant::now();
     let o = wakesim(
         d.path(),
         &[
@@ -97,9 +100,18 @@ fn motion_packets_round_trip_through_motion_listen() {
             &format!("127.0.0.1:{port}"),
             "--out",
             "r",
+            "--platform",
+            "generic-6-6",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    // Paced in real time: 2 s of motion take at least the 1.995 s from the first packet to the
+    // last (a lower bound, so the machine's load cannot make it fail).
+    let took = t0.elapsed().as_secs_f64();
+    assert!(
+        took >= 1.99,
+        "400 packets of 2 s of motion sent in {took} s"
+    );
     let out = listener.wait_with_output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -107,9 +119,10 @@ fn motion_packets_round_trip_through_motion_listen() {
         "{text} {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // A headless run sends as fast as it computes, so a busy listener may drop some from its
-    // socket buffer: gaps in the sequence numbers are counted lost (drops after the last packet
-    // received cannot be), and none is reordered or fails its CRC.
+    // A busy listener may still drop some from its socket buffer: gaps in the sequence numbers are counted lost (drops after the last packet
+    // received cannot be), and none is reordered, fails its frame checks, leaves the Table I
+    // envelope or the leg stroke (leg-length mode: --platform on both sides), or is held as a
+    // jump; the run is one stream.
     let line = text
         .lines()
         .find(|l| l.starts_with("received "))
@@ -126,8 +139,12 @@ fn motion_packets_round_trip_through_motion_listen() {
     let (received, lost) = (num("received "), num("lost "));
     assert!(received + lost <= 400, "{line}");
     assert!(received >= 200, "{line}");
-    assert_eq!(num("reordered "), 0, "{line}");
-    assert_eq!(num("rejected "), 0, "{line}");
+    assert_eq!(num("applied "), received, "{line}");
+    assert_eq!(num("streams "), 1, "{line}");
+    assert_eq!(num("late "), 0, "{line}");
+    assert_eq!(num("held (jump or other stream) "), 0, "{line}");
+    assert_eq!(num("bad frames "), 0, "{line}");
+    assert_eq!(num("outside the envelope "), 0, "{line}");
 }
 
 #[test]
@@ -241,4 +258,60 @@ fn run_summary_carries_the_encounter_metrics_and_the_aim() {
     let aim = &s["aim"];
     assert!(aim["predictions"].as_u64().unwrap() >= 1, "{text}");
     assert!(aim["predicted_miss_m"].as_f64().unwrap() < 0.05, "{text}");
+}
+
+#[test]
+fn unpaced_motion_for_loggers_warns_and_needs_a_motion_target() {
+    let d = tempfile::tempdir().unwrap();
+    let o = wakesim(
+        d.path(),
+        &[
+            "run",
+            "--duration-s",
+            "0.5",
+            "--motion-udp",
+            "127.0.0.1:9",
+            "--motion-unpaced",
+            "--out",
+            "r",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("never point this at a motion platform"),
+        "{}",
+        stderr(&o)
+    );
+    // Without a target the flag means nothing: refused.
+    let o = wakesim(d.path(), &["run", "--motion-unpaced", "--out", "s"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!d.path().join("s").exists());
+}
+
+#[test]
+fn a_motion_link_that_cannot_send_is_reported_not_only_counted() {
+    let d = tempfile::tempdir().unwrap();
+    // A broadcast address without SO_BROADCAST: every send fails.
+    let o = wakesim(
+        d.path(),
+        &[
+            "run",
+            "--duration-s",
+            "0.2",
+            "--motion-udp",
+            "255.255.255.255:9",
+            "--out",
+            "r",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("motion packets to 255.255.255.255:9 fail"),
+        "{err}"
+    );
+    assert!(err.contains("40 of 40 motion packets"), "{err}");
+    let s: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.path().join("r/summary.json")).unwrap()).unwrap();
+    assert_eq!(s["motion_udp_send_errors"], 40, "{s}");
 }

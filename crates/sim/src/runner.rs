@@ -29,8 +29,40 @@ pub enum SimError {
         #[source]
         source: TrimError,
     },
-    #[error("scenario `{scenario}`: {what}")]
-    Setup { scenario: String, what: String },
+    #[error("scenario `{scenario}`: encounter: {source}")]
+    Encounter {
+        scenario: String,
+        #[source]
+        source: wake::WakeError,
+    },
+    /// The aircraft data cannot build one of the models that use it (strip or box layout, air
+    /// data sensors).
+    #[error("scenario `{scenario}`: {model}: {source}")]
+    AircraftModel {
+        scenario: String,
+        model: &'static str,
+        #[source]
+        source: flight::AircraftDataError,
+    },
+    /// The scenario asks for turbulence whose data table it does not carry.
+    #[error("scenario `{scenario}`: turbulence: no {what} data (`{key}`)")]
+    MissingTurbulenceData {
+        scenario: String,
+        what: &'static str,
+        key: &'static str,
+    },
+    #[error("scenario `{scenario}`: turbulence: {source}")]
+    Turbulence {
+        scenario: String,
+        #[source]
+        source: wake::ConfigError,
+    },
+    #[error("scenario `{scenario}`: washout: {source}")]
+    Washout {
+        scenario: String,
+        #[source]
+        source: washout::ConfigError,
+    },
 }
 
 /// The model that feels the wake.
@@ -97,11 +129,21 @@ const AIM_PREDICTION_MAX_S: f64 = 30.0;
 /// Prediction: ticks of growing distance, past the time to go, that end it.
 const AIM_RECEDING_TICKS: u32 = 10;
 
-fn setup(scenario: &Scenario, what: impl std::fmt::Display) -> SimError {
-    SimError::Setup {
-        scenario: scenario.name.clone(),
-        what: what.to_string(),
+fn model_error(
+    scenario: &Scenario,
+    model: &'static str,
+) -> impl FnOnce(flight::AircraftDataError) -> SimError {
+    let scenario = scenario.name.clone();
+    move |source| SimError::AircraftModel {
+        scenario,
+        model,
+        source,
     }
+}
+
+fn turbulence_error(scenario: &Scenario) -> impl FnOnce(wake::ConfigError) -> SimError {
+    let scenario = scenario.name.clone();
+    move |source| SimError::Turbulence { scenario, source }
 }
 
 impl Sim {
@@ -146,17 +188,21 @@ impl Sim {
             Some(cfg) => {
                 let h_enc = cfg.encounter_height_m.unwrap_or(h);
                 let rho = flight::atmosphere::isa(r.elevation_m + h_enc).density_kgpm3;
-                EncounterState::new(cfg, scenario.generators.as_ref(), rho)
-                    .map_err(|e| setup(&scenario, format!("encounter: {e}")))?
+                EncounterState::new(cfg, scenario.generators.as_ref(), rho).map_err(|source| {
+                    SimError::Encounter {
+                        scenario: scenario.name.clone(),
+                        source,
+                    }
+                })?
             }
             None => EncounterState::none(),
         };
         let mut interaction = match scenario.interaction {
             InteractionModel::Strip => Interaction::Strip(Box::new(
-                StripModel::new(&params).map_err(|e| setup(&scenario, e))?,
+                StripModel::new(&params).map_err(model_error(&scenario, "strip model"))?,
             )),
             InteractionModel::Box => Interaction::Boxes(Box::new(
-                BoxModel::new(&params).map_err(|e| setup(&scenario, e))?,
+                BoxModel::new(&params).map_err(model_error(&scenario, "box model"))?,
             )),
         };
         interaction.set_flaps_deg(t.systems.flaps_deg);
@@ -165,21 +211,26 @@ impl Sim {
             Some(tb) => {
                 let sine = if tb.level != TurbulenceLevel::None {
                     let cfg = scenario.turbulence_table4.as_ref().ok_or_else(|| {
-                        setup(
-                            &scenario,
-                            "turbulence: no Table IV data (turbulence_table4)",
-                        )
+                        SimError::MissingTurbulenceData {
+                            scenario: scenario.name.clone(),
+                            what: "Table IV",
+                            key: "turbulence_table4",
+                        }
                     })?;
                     Some(
                         SineTurbulence::new(cfg, tb.level, seed)
-                            .map_err(|e| setup(&scenario, format!("turbulence: {e}")))?,
+                            .map_err(turbulence_error(&scenario))?,
                     )
                 } else {
                     None
                 };
                 let dryden = if tb.dryden != wake::turbulence::Severity::None {
                     let cfg = scenario.turbulence_dryden.as_ref().ok_or_else(|| {
-                        setup(&scenario, "turbulence: no Dryden data (turbulence_dryden)")
+                        SimError::MissingTurbulenceData {
+                            scenario: scenario.name.clone(),
+                            what: "Dryden",
+                            key: "turbulence_dryden",
+                        }
                     })?;
                     // A seed stream of its own, so adding gusts does not change the sine phases.
                     Some(
@@ -189,7 +240,7 @@ impl Sim {
                             params.span_m,
                             seed ^ 0x9e37_79b9_7f4a_7c15,
                         )
-                        .map_err(|e| setup(&scenario, format!("turbulence: {e}")))?,
+                        .map_err(turbulence_error(&scenario))?,
                     )
                 } else {
                     None
@@ -199,14 +250,18 @@ impl Sim {
             None => (None, None),
         };
         let washout = match &scenario.washout_data {
-            Some(cfg) => Some(
-                washout::Washout::new(cfg, dt)
-                    .map_err(|e| setup(&scenario, format!("washout: {e}")))?,
-            ),
+            Some(cfg) => {
+                Some(
+                    washout::Washout::new(cfg, dt).map_err(|source| SimError::Washout {
+                        scenario: scenario.name.clone(),
+                        source,
+                    })?,
+                )
+            }
             None => None,
         };
         let mut air_data =
-            flight::airdata::AirData::new(&params).map_err(|e| setup(&scenario, e))?;
+            flight::airdata::AirData::new(&params).map_err(model_error(&scenario, "air data"))?;
         air_data.reset(-aircraft.state.vel_ned_mps().z);
         Ok(Sim {
             air_data,
@@ -310,7 +365,7 @@ impl Sim {
             self.dryden.as_mut(),
             controls,
         );
-        let field = WakeField(&self.encounter);
+        let field = WakeField::of_encounter(&self.encounter);
         let wake_present = self.encounter.field().is_some();
         // Air data at the start of the tick, as the outputs are: the sensors see the wake unless
         // the scenario keeps it to the aerodynamics (`[wake] air_data = false`). The first RK4
@@ -580,7 +635,7 @@ fn fly_tick(
         interaction.set_flaps_deg(flaps_deg);
     }
     let air = air_motion(sine, dryden, aircraft);
-    let field = WakeField(encounter);
+    let field = WakeField::of_encounter(encounter);
     let inputs = TickInputs {
         wind_ned_mps: air.2,
         field: encounter

@@ -7,14 +7,15 @@ use std::path::{Path, PathBuf};
 
 pub use sim::presets::{APPROACH_TOML, GENERIC_HEXAPOD_TOML, S01_TOML, SCENARIOS, TABLE4_TOML};
 pub const FLIGHT_DIRECTOR_TOML: &str = include_str!("../../../config/cockpit/flight_director.toml");
+/// How `motion-listen` follows a stream (embedded `config/motion/receiver.toml`).
+pub const RECEIVER_TOML: &str = include_str!("../../../config/motion/receiver.toml");
 
 /// The ADI's flight-director gains and limits (embedded `config/cockpit/flight_director.toml`).
 pub fn flight_director() -> Result<cockpit::FlightDirectorConfig> {
     let origin = "embedded config/cockpit/flight_director.toml";
     let cfg: cockpit::FlightDirectorConfig =
-        toml::from_str(FLIGHT_DIRECTOR_TOML).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
-    cfg.validate()
-        .map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+        toml::from_str(FLIGHT_DIRECTOR_TOML).context(origin)?;
+    cfg.validate().context(origin)?;
     Ok(cfg)
 }
 
@@ -81,8 +82,7 @@ fn resolve_aircraft(sc: &mut Scenario, dir: Option<&Path>) -> Result<()> {
             sc.aircraft
         );
     };
-    let data: flight::AircraftData =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+    let data: flight::AircraftData = toml::from_str(&text).with_context(|| origin.to_string())?;
     data.validate().with_context(|| format!("in {origin}"))?;
     sc.aircraft_data = Some(data);
     Ok(())

@@ -74,9 +74,13 @@ enum Command {
         /// Where to write the new run directory.
         #[arg(long)]
         out: PathBuf,
-        /// Stream one motion-platform packet per tick to HOST:PORT (UDP, send only).
+        /// Stream one motion-platform packet per tick to HOST:PORT (UDP, send only), paced in
+        /// real time.
         #[arg(long)]
         motion_udp: Option<String>,
+        /// Send the motion packets as fast as the replay goes (for a logger, never a platform).
+        #[arg(long, requires = "motion_udp")]
+        motion_unpaced: bool,
     },
     /// Offline S.01 washout of a recorded motion (columns as in timeseries.csv).
     Washout {
@@ -101,7 +105,8 @@ enum Command {
         #[arg(long, default_value_t = 200.0)]
         rate_hz: f64,
     },
-    /// Receive, decode and print motion packets; count lost and reordered ones.
+    /// Receive and validate motion packets as docs/motion-protocol.md says (frame, Table I
+    /// envelope, streams, jumps, watchdog); print them and the counts.
     MotionListen {
         /// UDP port.
         port: u16,
@@ -117,6 +122,13 @@ enum Command {
         /// Print only the final counts.
         #[arg(long)]
         quiet: bool,
+        /// Washout configuration whose Table I envelope packets are held to (default: the
+        /// embedded config/washout/s01.toml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Hexapod geometry (file or `generic-6-6`): refuse leg lengths outside its range.
+        #[arg(long)]
+        platform: Option<PathBuf>,
     },
     /// Plot a recorded run's time histories (bank, rates, alpha and beta true and indicated,
     /// load factors, induced roll, height) to PNG.
@@ -191,7 +203,8 @@ fn main() -> ExitCode {
             dir,
             out,
             motion_udp,
-        }) => run::replay(&dir, &out, motion_udp.as_deref()),
+            motion_unpaced,
+        }) => run::replay(&dir, &out, motion_udp.as_deref(), motion_unpaced),
         Some(Command::Washout { input, out, config }) => {
             motion_cmd::washout_cmd(&input, &out, config.as_deref())
         }
@@ -206,7 +219,17 @@ fn main() -> ExitCode {
             count,
             seconds,
             quiet,
-        }) => motion_cmd::listen(port, &bind, count, seconds, quiet),
+            config,
+            platform,
+        }) => motion_cmd::listen(
+            port,
+            &bind,
+            count,
+            seconds,
+            quiet,
+            config.as_deref(),
+            platform.as_deref(),
+        ),
         Some(Command::Plot {
             run_dir,
             out,
