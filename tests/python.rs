@@ -1,11 +1,23 @@
-//! The Python package for real: a fresh venv, `pip install` of maturin, numpy, pytest and
-//! `crates/python` (a debug build through maturin), then its pytest suite, which compares the
-//! Python time series and sweep results with this build's `wakesim` binary bit for bit.
-//! Without python3 + venv + pip it says why and passes, unless `WAKESIM_REQUIRE_PYTHON` is set
-//! (CI sets it), then it fails.
+//! The Python package for real: a venv with numpy, pandas and pytest, the extension module built
+//! from `crates/python` with its `python` feature, the package laid out in the venv as maturin
+//! lays it out (`wakesim/__init__.py` + `wakesim/_wakesim.abi3.so`), then its pytest suite, which
+//! compares the Python time series, recordings and sweep results with this build's `wakesim`
+//! binary bit for bit.
+//!
+//! Cheap by design (CI's budget): the extension is built by `cargo build --workspace --lib
+//! --examples --features wakesim-py/python` into the workspace's own target directory and
+//! profile. That resolves features as the outer `cargo test --workspace` did (the examples bring
+//! in the dev-dependencies; `crates/python/Cargo.toml` names the features PyO3 and rust-numpy turn
+//! on), so every crate it built is reused and only PyO3, rust-numpy and `wakesim-py` compile. A
+//! maturin build of the one package resolves other features and rebuilds the whole tree
+//! (docs/python.md). The venv is kept under `target/` for the next run.
+//!
+//! Without python3 + venv + ensurepip it says why and passes, unless `WAKESIM_REQUIRE_PYTHON` is
+//! set (CI sets it), then it fails.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::time::Instant;
 
 fn skip_or_fail(why: &str) {
     if std::env::var_os("WAKESIM_REQUIRE_PYTHON").is_some() {
@@ -16,68 +28,135 @@ fn skip_or_fail(why: &str) {
     );
 }
 
-fn run(cmd: &mut Command, what: &str) -> bool {
+fn run(cmd: &mut Command, what: &str) {
+    let t = Instant::now();
     match cmd.status() {
-        Ok(s) if s.success() => true,
-        Ok(s) => panic!("{what}: exit {s}"),
+        Ok(s) if s.success() => eprintln!("{what}: {:.1} s", t.elapsed().as_secs_f64()),
+        Ok(s) => panic!("{what}: {s}"),
         Err(e) => panic!("{what}: cannot start: {e}"),
     }
 }
 
+fn succeeds(cmd: &mut Command) -> bool {
+    cmd.output().is_ok_and(|o| o.status.success())
+}
+
+fn stdout_of(cmd: &mut Command, what: &str) -> String {
+    let o = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot start: {e}"));
+    assert!(
+        o.status.success(),
+        "{what}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).trim().to_string()
+}
+
+/// The venv under `target/`, created and given numpy, pandas and pytest when it lacks them.
+fn venv(target: &Path) -> PathBuf {
+    let dir = target.join("python-venv");
+    let py = dir.join("bin").join("python");
+    if !py.is_file() {
+        run(
+            Command::new("python3").arg("-m").arg("venv").arg(&dir),
+            "python3 -m venv target/python-venv",
+        );
+    }
+    if !succeeds(Command::new(&py).args(["-c", "import numpy, pandas, pytest"])) {
+        run(
+            Command::new(&py).args([
+                "-m",
+                "pip",
+                "install",
+                "-q",
+                "--disable-pip-version-check",
+                "numpy",
+                "pandas",
+                "pytest",
+            ]),
+            "pip install numpy pandas pytest",
+        );
+    }
+    py
+}
+
 #[test]
 fn python_package_builds_and_its_pytest_suite_passes() {
+    let t0 = Instant::now();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let venv_ok = Command::new("python3")
-        .args(["-c", "import venv, ensurepip"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !venv_ok {
+    if !succeeds(Command::new("python3").args(["-c", "import venv, ensurepip"])) {
         skip_or_fail("python3 with venv and ensurepip is not available");
         return;
     }
-    let tmp = tempfile::tempdir().expect("temp dir");
-    let venv = tmp.path().join("venv");
+    // target/<profile>/wakesim: build the extension into the same directory and profile.
+    let bin = wakesim_e2e::wakesim_bin();
+    let profile_dir = bin.parent().expect("target/<profile>");
+    let target = profile_dir.parent().expect("target");
+    let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
+        Some("debug") | None => "dev".to_string(),
+        Some(p) => p.to_string(),
+    };
+    let py = venv(target);
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     run(
-        Command::new("python3").arg("-m").arg("venv").arg(&venv),
-        "python3 -m venv",
+        Command::new(cargo)
+            // `--examples`: resolve features with the dev-dependencies, as `cargo test` did.
+            .args([
+                "build",
+                "--workspace",
+                "--locked",
+                "--lib",
+                "--examples",
+                "--profile",
+            ])
+            .arg(&profile)
+            .args(["--features", "wakesim-py/python"])
+            .env("CARGO_TARGET_DIR", target)
+            .env("PYO3_PYTHON", &py)
+            .current_dir(root),
+        "cargo build --features wakesim-py/python",
     );
-    let py = venv.join("bin").join("python");
-    run(
+    let lib = profile_dir.join(format!(
+        "{}wakesim_py{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ));
+    // Where pip would put it: site-packages/wakesim, the extension as wakesim._wakesim.
+    let site = PathBuf::from(stdout_of(
         Command::new(&py).args([
-            "-m",
-            "pip",
-            "install",
-            "-q",
-            "maturin>=1.9,<2",
-            "numpy",
-            "pytest",
+            "-c",
+            "import sysconfig; print(sysconfig.get_paths()['platlib'])",
         ]),
-        "pip install maturin numpy pytest",
-    );
-    // Its own target directory: the outer `cargo test` may hold the workspace's build lock, and
-    // the extension's features differ from the workspace build's. Kept between runs.
-    let target = root.join("target").join("python");
-    let t0 = std::time::Instant::now();
+        "site-packages of the venv",
+    ));
+    let pkg = site.join("wakesim");
+    let _ = std::fs::remove_dir_all(&pkg);
+    std::fs::create_dir_all(&pkg).expect("site-packages/wakesim");
+    let src = root
+        .join("crates")
+        .join("python")
+        .join("python")
+        .join("wakesim");
+    for e in std::fs::read_dir(&src).expect("crates/python/python/wakesim") {
+        let p = e.expect("entry").path();
+        if p.extension().is_some_and(|x| x == "py") {
+            std::fs::copy(&p, pkg.join(p.file_name().expect("name"))).expect("copy .py");
+        }
+    }
+    std::fs::copy(&lib, pkg.join("_wakesim.abi3.so"))
+        .unwrap_or_else(|e| panic!("{}: {e}", lib.display()));
+    let tmp = tempfile::tempdir().expect("temp dir");
     run(
         Command::new(&py)
-            .args(["-m", "pip", "install", "-q"])
-            .arg(root.join("crates").join("python"))
-            .env("CARGO_TARGET_DIR", &target)
-            .env("MATURIN_PEP517_ARGS", "--profile dev"),
-        "pip install ./crates/python",
-    );
-    eprintln!(
-        "pip install ./crates/python: {:.0} s",
-        t0.elapsed().as_secs_f64()
-    );
-    let t1 = std::time::Instant::now();
-    run(
-        Command::new(&py)
-            .args(["-m", "pytest", "-q"])
+            .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
             .arg(root.join("crates").join("python").join("tests"))
-            .env("WAKESIM_BIN", wakesim_e2e::wakesim_bin())
+            .env("WAKESIM_BIN", &bin)
             .current_dir(tmp.path()),
         "pytest crates/python/tests",
     );
-    eprintln!("pytest: {:.0} s", t1.elapsed().as_secs_f64());
+    eprintln!(
+        "the Python package test: {:.1} s in all",
+        t0.elapsed().as_secs_f64()
+    );
 }

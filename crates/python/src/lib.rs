@@ -13,6 +13,7 @@ mod py;
 use campaign::sweep::{self, Shard, SweepInputs, SweepOptions, SweepReport};
 use campaign::{CampaignConfig, CampaignError, PilotConfig, RunSetup};
 use flight::PilotControls;
+use rundir::{RunDirError, RunInfo, RunWriter};
 use sim::presets::{self, PresetError};
 use sim::record::{self, Sample};
 use sim::{Scenario, ScenarioError, Sim, SimError};
@@ -37,6 +38,8 @@ pub enum Error {
     Sim(#[from] SimError),
     #[error(transparent)]
     Campaign(#[from] CampaignError),
+    #[error(transparent)]
+    RunDir(#[from] RunDirError),
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },
     #[error("{0}")]
@@ -48,7 +51,9 @@ impl Error {
     pub fn is_io(&self) -> bool {
         matches!(
             self,
-            Error::Io { .. } | Error::Campaign(CampaignError::Io { .. })
+            Error::Io { .. }
+                | Error::Campaign(CampaignError::Io { .. })
+                | Error::RunDir(RunDirError::Io { .. })
         )
     }
 }
@@ -120,9 +125,17 @@ pub struct Overrides {
     pub out_rate_hz: Option<f64>,
 }
 
+/// A scenario as a run flies it: the resolved text (`scenario.toml` of a recording) and the
+/// scenario parsed back from it.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    pub text: String,
+    pub scenario: Scenario,
+}
+
 /// The scenario with the overrides applied, written to TOML and read back, exactly as
 /// `wakesim run` flies it (so a Python run and a recorded one start from the same bits).
-pub fn prepare_scenario(mut sc: Scenario, o: &Overrides) -> Result<Scenario> {
+pub fn prepare_scenario(mut sc: Scenario, o: &Overrides) -> Result<Prepared> {
     if let Some(r) = o.rate_hz {
         sc.sim.rate_hz = r;
     }
@@ -141,13 +154,16 @@ pub fn prepare_scenario(mut sc: Scenario, o: &Overrides) -> Result<Scenario> {
         sc.sim.duration_s = d;
     }
     sc.validate()?;
-    Ok(Scenario::from_toml(&sc.to_toml(), "resolved scenario")?)
+    let text = sc.to_toml();
+    let scenario = Scenario::from_toml(&text, "resolved scenario")?;
+    Ok(Prepared { text, scenario })
 }
 
 /// One simulation driven from outside: the controls stay as last set, each tick is recorded at
-/// the scenario's output rate with the `timeseries.csv` columns.
+/// the scenario's output rate with the `timeseries.csv` columns, and, once `record` is called,
+/// written to a run directory by the writer `wakesim run` uses.
 pub struct Session {
-    scenario: Scenario,
+    prepared: Prepared,
     pub sim: Sim,
     pub controls: PilotControls,
     /// The last tick's sample (None before the first step).
@@ -155,44 +171,102 @@ pub struct Session {
     every: u64,
     /// Recorded rows, one vector per `record::COLUMNS` entry.
     columns: Vec<Vec<f64>>,
+    writer: Option<RunWriter>,
 }
 
 impl Session {
-    pub fn new(scenario: Scenario) -> Result<Session> {
-        let sim = Sim::new(scenario.clone())?;
+    pub fn new(prepared: Prepared) -> Result<Session> {
+        let sim = Sim::new(prepared.scenario.clone())?;
         let every = sim.scenario.sim.output_every_ticks().max(1);
         Ok(Session {
             controls: sim.trim_controls(),
-            scenario,
+            prepared,
             sim,
             last: None,
             every,
             columns: vec![Vec::new(); record::COLUMNS.len()],
+            writer: None,
         })
     }
 
     /// Back to the trimmed initial condition: a new `Sim` of the same scenario, controls at trim,
-    /// the time series emptied.
+    /// the time series emptied. A recording not yet finished is abandoned (its directory has no
+    /// `summary.json`, the mark of an incomplete run).
     pub fn reset(&mut self) -> Result<()> {
-        *self = Session::new(self.scenario.clone())?;
+        *self = Session::new(self.prepared.clone())?;
         Ok(())
+    }
+
+    /// The ticks `wakesim run` flies without `--duration-s`: the scenario's duration.
+    pub fn duration_ticks(&self) -> u64 {
+        (self.sim.scenario.sim.duration_s / self.sim.dt_s()).round() as u64
     }
 
     /// Step up to `n` ticks under the current controls; stops after the tick that crashed, as
     /// `wakesim run` does. Returns the ticks stepped.
-    pub fn step(&mut self, n: u64) -> u64 {
+    pub fn step(&mut self, n: u64) -> Result<u64> {
         let mut done = 0;
+        let dt_s = self.sim.dt_s();
         while done < n && !self.sim.aircraft.is_crashed() {
+            let tick = self.sim.aircraft.tick;
             let sample = self.sim.step(&self.controls);
-            if sample.out.tick.is_multiple_of(self.every) {
+            if tick.is_multiple_of(self.every) {
                 for (col, (_, f)) in self.columns.iter_mut().zip(record::COLUMNS) {
                     col.push(f(&sample));
                 }
             }
+            if let Some(w) = self.writer.as_mut() {
+                w.record(tick, dt_s, &self.controls, &sample)?;
+            }
             self.last = Some(sample);
             done += 1;
         }
-        done
+        Ok(done)
+    }
+
+    /// Start writing a run directory at `dir` (created; it must not exist or be empty): the
+    /// same files, bytes and summary as `wakesim run`, every tick from now on with the controls
+    /// as set. Only before the first tick, so that the recording replays (`wakesim replay`).
+    pub fn record(&mut self, dir: &Path) -> Result<()> {
+        if self.sim.aircraft.tick != 0 {
+            return Err(Error::Invalid(format!(
+                "record {}: only before the first tick (now at tick {}); call reset() first",
+                dir.display(),
+                self.sim.aircraft.tick
+            )));
+        }
+        if self.writer.is_some() {
+            return Err(Error::Invalid(format!(
+                "record {}: this run is already being recorded",
+                dir.display()
+            )));
+        }
+        let io = |source| Error::Io {
+            path: dir.display().to_string(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        if std::fs::read_dir(dir).map_err(io)?.next().is_some() {
+            return Err(Error::Invalid(format!(
+                "record {}: the directory is not empty",
+                dir.display()
+            )));
+        }
+        let every = self.sim.scenario.sim.output_every_ticks();
+        self.writer = Some(RunWriter::create(dir, &self.prepared.text, every)?);
+        Ok(())
+    }
+
+    /// Finish the recording: flush the files and write `summary.json` (returned as JSON text).
+    pub fn finish(&mut self) -> Result<String> {
+        let w = self.writer.take().ok_or_else(|| {
+            Error::Invalid("finish: no recording (call record(dir) first)".into())
+        })?;
+        let summary = w.finish::<String>(RunInfo::of(&self.sim), None, Default::default())?;
+        summary.to_json().map_err(|e| Error::Parse {
+            origin: "summary.json".into(),
+            message: e.to_string(),
+        })
     }
 
     /// The recorded columns, named as in `timeseries.csv`.
@@ -518,8 +592,8 @@ mod tests {
     use super::*;
 
     fn session(name: &str) -> Session {
-        let sc = prepare_scenario(load_scenario(name).unwrap(), &Overrides::default()).unwrap();
-        Session::new(sc).unwrap()
+        let p = prepare_scenario(load_scenario(name).unwrap(), &Overrides::default()).unwrap();
+        Session::new(p).unwrap()
     }
 
     #[test]
@@ -536,13 +610,13 @@ mod tests {
     #[test]
     fn step_records_every_output_tick_and_reset_repeats_the_bits() {
         let mut s = session("approach");
-        assert_eq!(s.step(20), 20);
+        assert_eq!(s.step(20).unwrap(), 20);
         let first: Vec<Vec<f64>> = s.time_series().map(|(_, v)| v.to_vec()).collect();
         assert_eq!(first[0].len(), 20);
         assert_eq!(state(&s.sim)[1], ("tick", 20.0));
         s.reset().unwrap();
         assert_eq!(s.time_series().next().unwrap().1.len(), 0);
-        s.step(20);
+        s.step(20).unwrap();
         let again: Vec<Vec<f64>> = s.time_series().map(|(_, v)| v.to_vec()).collect();
         let bits = |v: &Vec<Vec<f64>>| -> Vec<Vec<u64>> {
             v.iter()
@@ -570,7 +644,7 @@ mod tests {
         assert!(e.contains("gear_down"), "{e}");
         assert_eq!(s.controls.wheel, 0.5);
         // Right wheel held: the aircraft banks right.
-        s.step(400);
+        s.step(400).unwrap();
         let phi = state(&s.sim)
             .iter()
             .find(|(n, _)| *n == "phi_rad")
@@ -580,9 +654,35 @@ mod tests {
     }
 
     #[test]
+    fn a_recording_has_the_run_files_and_is_refused_after_the_first_tick() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("run");
+        let mut s = session("approach");
+        s.record(&out).unwrap();
+        assert!(s.record(&out).is_err(), "recorded twice");
+        s.step(25).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(&s.finish().unwrap()).unwrap();
+        assert_eq!(summary["ticks"], 25);
+        for f in rundir::RUN_FILES {
+            assert!(out.join(f).is_file(), "{f}");
+        }
+        let ts = std::fs::read_to_string(out.join(rundir::TIMESERIES_FILE)).unwrap();
+        assert_eq!(
+            ts.lines().count(),
+            1 + s.time_series().next().unwrap().1.len()
+        );
+        let e = s.record(&dir.path().join("late")).unwrap_err().to_string();
+        assert!(e.contains("before the first tick"), "{e}");
+        assert!(s.finish().is_err(), "finished twice");
+        s.reset().unwrap();
+        let e = s.record(&out).unwrap_err().to_string();
+        assert!(e.contains("not empty"), "{e}");
+    }
+
+    #[test]
     fn washout_output_has_the_motion_csv_columns() {
         let mut s = session("approach");
-        s.step(1);
+        s.step(1).unwrap();
         let w = washout(s.last.as_ref().unwrap()).unwrap();
         let names: Vec<&str> = w.iter().map(|(n, _)| *n).collect();
         assert_eq!(names, washout::csv::MOTION_CSV_COLUMNS.to_vec());

@@ -78,9 +78,9 @@ impl PySim {
             rate_hz,
             out_rate_hz,
         };
-        let sc = crate::prepare_scenario(sc, &o).map_err(to_py)?;
+        let prepared = crate::prepare_scenario(sc, &o).map_err(to_py)?;
         Ok(PySim {
-            inner: Session::new(sc).map_err(to_py)?,
+            inner: Session::new(prepared).map_err(to_py)?,
         })
     }
 
@@ -100,8 +100,37 @@ impl PySim {
 
     /// Step `n` ticks under the current controls (stops after a crash); returns the ticks stepped.
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, n: u64) -> u64 {
-        self.inner.step(n)
+    fn step(&mut self, n: u64) -> PyResult<u64> {
+        self.inner.step(n).map_err(to_py)
+    }
+
+    /// Step to the end of the scenario's duration (as `wakesim run` without `--duration-s`);
+    /// returns the ticks stepped.
+    fn run(&mut self) -> PyResult<u64> {
+        let left = self
+            .inner
+            .duration_ticks()
+            .saturating_sub(self.inner.sim.aircraft.tick);
+        self.inner.step(left).map_err(to_py)
+    }
+
+    /// Write this run to the directory `out` with `wakesim run`'s writer (before the first tick).
+    fn record(&mut self, out: PathBuf) -> PyResult<()> {
+        self.inner.record(&out).map_err(to_py)
+    }
+
+    /// End the recording: `summary.json` is written; returns it as a dict.
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self.inner.finish().map_err(to_py)?;
+        let v: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        json_to_py(py, &v)
+    }
+
+    /// The ticks of the scenario's duration (the run length of `run()`).
+    #[getter]
+    fn duration_ticks(&self) -> u64 {
+        self.inner.duration_ticks()
     }
 
     /// Set cockpit controls by name (the fields of `controls`); the others keep their values.
@@ -202,6 +231,8 @@ impl PySim {
 }
 
 /// Run (or resume) a sweep into `out`, as `wakesim sweep CAMPAIGN --out OUT` does.
+// The arguments are the Python keywords, one per `wakesim sweep` option.
+#[allow(clippy::too_many_arguments)]
 #[pyfunction]
 #[pyo3(signature = (campaign, out, jobs = None, shard = None, limit = None, resume = false, wait = false))]
 fn sweep<'py>(

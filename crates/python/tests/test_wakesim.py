@@ -1,12 +1,17 @@
-"""The Python API against the command line: same inputs, same bits."""
+"""The Python API against the command line: same inputs, same bits (and the same bytes where
+both write files through the same Rust writers)."""
 
+import json
 import math
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import wakesim
+
+RUN_FILES = ["scenario.toml", "inputs.csv", "timeseries.csv", "motion.csv", "summary.json"]
 
 
 def run_cli(bin_, *args):
@@ -35,32 +40,78 @@ def assert_same_bits(a, b, name):
     ("approach", 7, 2.0),
     ("table5-g1500-r15-300ft", 11, 3.0),
 ])
-def test_time_series_equals_wakesim_run(tmp_path, wakesim_bin, scenario, seed, duration_s):
-    out = tmp_path / "run"
+def test_time_series_and_run_files_equal_wakesim_run(tmp_path, wakesim_bin, scenario, seed,
+                                                     duration_s):
+    cli = tmp_path / "cli"
     run_cli(wakesim_bin, "run", "--scenario", scenario, "--seed", str(seed),
-            "--duration-s", str(duration_s), "--out", str(out))
-    header, data = read_csv(out / "timeseries.csv")
+            "--duration-s", str(duration_s), "--out", str(cli))
+    header, data = read_csv(cli / "timeseries.csv")
 
     sim = wakesim.Sim(scenario, seed=seed, duration_s=duration_s)
-    sim.step(round(duration_s / sim.dt_s))
+    py = tmp_path / "py"
+    sim.record(str(py))
+    assert sim.run() == round(duration_s / sim.dt_s) == sim.duration_ticks
+    summary = sim.finish()
+    # The arrays hold the very bits the CSV text parses back to.
     ts = sim.time_series()
     assert list(ts) == header
     for j, name in enumerate(header):
         assert_same_bits(ts[name], data[:, j], name)
+    # And the recording is the command line's, byte for byte, summary included.
+    for f in RUN_FILES:
+        assert (py / f).read_bytes() == (cli / f).read_bytes(), f
+    assert summary == json.loads((cli / "summary.json").read_text())
 
 
-def test_scenario_file_and_errors(tmp_path):
-    with pytest.raises(ValueError, match="approach"):
+def test_a_python_controlled_recording_replays_on_the_command_line(tmp_path, wakesim_bin):
+    """Controls set from Python land in inputs.csv; `wakesim replay` flies them to the same bytes."""
+    sim = wakesim.Sim("approach", duration_s=3.0)
+    sim.record(str(tmp_path / "py"))
+    for k in range(sim.duration_ticks):
+        sim.set_controls(wheel=0.3 * math.sin(k * sim.dt_s), column=-0.05)
+        sim.step()
+    sim.finish()
+    run_cli(wakesim_bin, "replay", str(tmp_path / "py"), "--out", str(tmp_path / "replay"))
+    for f in RUN_FILES:
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "replay" / f).read_bytes(), f
+
+
+def test_bad_input_raises_with_a_clear_message(tmp_path):
+    with pytest.raises(ValueError, match="no-such-scenario.*approach"):
         wakesim.Sim("no-such-scenario")
     bad = tmp_path / "bad.toml"
     bad.write_text("this is = = not toml\n")
     with pytest.raises(ValueError, match="bad.toml"):
         wakesim.Sim(str(bad))
-    sim = wakesim.Sim("approach")
-    with pytest.raises(ValueError, match="wheel"):
-        sim.set_controls(stick=1.0)
+    with pytest.raises(TypeError):
+        wakesim.Sim(3)
     with pytest.raises(ValueError, match="duration_s"):
         wakesim.Sim("approach", duration_s=-1.0)
+    sim = wakesim.Sim("approach")
+    with pytest.raises(ValueError, match="unknown control `stick`.*wheel"):
+        sim.set_controls(stick=1.0)
+    with pytest.raises(ValueError, match="wheel.*expected a number"):
+        sim.set_controls(wheel="left")
+    with pytest.raises(ValueError, match="gear_down"):
+        sim.set_controls(gear_down=1.0)
+    with pytest.raises(ValueError, match="finite"):
+        sim.set_controls(wheel=float("nan"))
+    assert sim.controls["wheel"] == sim.trim()["controls"]["wheel"], "a refused set changes nothing"
+    with pytest.raises(ValueError, match="no recording"):
+        sim.finish()
+    sim.step()
+    with pytest.raises(ValueError, match="before the first tick"):
+        sim.record(str(tmp_path / "late"))
+    with pytest.raises(ValueError, match="table5"):
+        wakesim.sweep("no-such-campaign", out=str(tmp_path / "x"))
+    camp = tmp_path / "camp.toml"
+    camp.write_text("scenario = 1\n")
+    with pytest.raises(ValueError, match="camp.toml"):
+        wakesim.sweep(str(camp), out=str(tmp_path / "y"))
+    with pytest.raises(ValueError, match="shard"):
+        wakesim.sweep("table5", out=str(tmp_path / "z"), shard="9/4")
+    with pytest.raises(OSError):
+        wakesim.read_results(str(tmp_path / "nothing-here"))
 
 
 def test_trim_reset_state_and_readers():
@@ -68,48 +119,60 @@ def test_trim_reset_state_and_readers():
     t = sim.trim()
     assert t["residual"] < 1e-3 and 0.0 < t["throttle"] <= 1.0
     assert sim.controls == t["controls"]
-    assert sim.outputs is None and sim.wake_loads is None
+    assert sim.outputs is None and sim.wake_loads is None and sim.washout is None
     sim.step(50)
     s = sim.state
     assert s["tick"] == 50 and math.isclose(s["t_s"], 50 * sim.dt_s)
     assert s["h_m"] > 50.0
     assert set(sim.wake_loads) >= {"wake_l_nm", "wake_cl", "core_dist_m"}
+    assert sim.outputs["tick"] == 49.0, "the row of the last tick stepped"
     w = sim.washout
-    assert w is not None and "time_s" in w
+    assert w is not None and w["t_s"] == sim.outputs["t_s"]
     first = sim.time_series()["phi_rad"].copy()
     sim.reset()
     assert sim.state["tick"] == 0 and len(sim.time_series()["t_s"]) == 0
     sim.step(50)
     assert_same_bits(sim.time_series()["phi_rad"], first, "phi_rad after reset")
+    df = sim.to_pandas()
+    assert list(df.columns) == list(sim.time_series()) and len(df) == 50
+    assert_same_bits(df["phi_rad"].to_numpy(), first, "phi_rad in the DataFrame")
 
 
-def test_sweep_equals_wakesim_sweep(tmp_path, wakesim_bin):
-    cli = tmp_path / "cli"
-    py = tmp_path / "py"
-    run_cli(wakesim_bin, "sweep", "table5", "--out", str(cli), "--jobs", "2", "--shard", "0/40")
-    r = wakesim.sweep("table5", out=str(py), jobs=1, shard="0/40")
-    assert r["complete"] and r["flown"] == r["shard_runs"] > 0
-    assert (py / "results.csv").read_bytes() == (cli / "results.csv").read_bytes()
-    cols = wakesim.read_results(str(py))
-    assert len(cols["index"]) == r["shard_runs"]
-    assert all(i % 40 == 0 for i in cols["index"])
-    with pytest.raises(ValueError, match="table5"):
-        wakesim.sweep("no-such-campaign", out=str(tmp_path / "x"))
+def test_sweep_results_equal_wakesim_sweep(tmp_path, wakesim_bin):
+    for name, args, kw in [
+        ("shard", ["--shard", "0/120"], {"shard": "0/120"}),
+        ("limit", ["--limit", "3"], {"limit": 3}),
+    ]:
+        cli = tmp_path / f"cli-{name}"
+        py = tmp_path / f"py-{name}"
+        run_cli(wakesim_bin, "sweep", "table5", "--out", str(cli), "--jobs", "2", *args)
+        r = wakesim.sweep("table5", out=str(py), jobs=1, **kw)
+        assert r["flown"] > 0
+        assert (py / "results.csv").read_bytes() == (cli / "results.csv").read_bytes(), name
+        cols = wakesim.read_results(str(py))
+        assert len(cols["index"]) == r["flown"]
+    cols = wakesim.read_results(str(tmp_path / "py-shard"))
+    assert all(i % 120 == 0 for i in cols["index"])
+    assert r["complete"] is False, "a limited sweep is not complete"
 
 
-def test_python_bank_controller_flies_a_table5_encounter():
-    """A PD controller on bank angle, written in Python, flies through the vortex and stays up."""
-    sim = wakesim.Sim("table5-g1500-r15-300ft")
-    trim_wheel = sim.controls["wheel"]
-    kp, kd = 2.0, 0.5  # wheel per rad of bank, per rad/s of roll rate
-    max_bank = 0.0
-    for _ in range(int(12.0 / sim.dt_s)):
-        s = sim.state
-        wheel = trim_wheel - kp * s["phi_rad"] - kd * s["p_radps"]
-        sim.set_controls(wheel=max(-1.0, min(1.0, wheel)))
-        assert sim.step() == 1, "crashed"
-        max_bank = max(max_bank, abs(sim.state["phi_rad"]))
-    ts = sim.time_series()
-    assert np.any(ts["wake_l_nm"] != 0.0), "the wake was met"
-    assert sim.state["h_m"] > 0.0 and not sim.crashed
-    assert max_bank < math.radians(60.0)
+def docs_example():
+    """The Python block under "## Example" in docs/python.md."""
+    text = (Path(__file__).resolve().parents[3] / "docs" / "python.md").read_text()
+    section = text[text.index("## Example"):]
+    start = section.index("```python\n") + len("```python\n")
+    return section[start:section.index("```", start)]
+
+
+def test_the_docs_example_a_python_bank_controller_flies_a_table5_encounter():
+    """The closed-loop controller of docs/python.md, run as written: it flies the whole Table V
+    encounter and holds the bank well below what the hands-off aircraft reaches."""
+    env = {}
+    exec(compile(docs_example(), "docs/python.md", "exec"), env)
+    held, free = env["held"], env["free"]
+    assert (held["wake_l_nm"].abs() > 0.0).any(), "the wake was met"
+    assert held["core_dist_m"].min() < 5.0, "the vortex was flown through"
+    held_deg = np.degrees(held["phi_rad"].abs().max())
+    free_deg = np.degrees(free["phi_rad"].abs().max())
+    assert held_deg < 0.5 * free_deg, (held_deg, free_deg)
+    assert held["h_m"].min() > 0.0
