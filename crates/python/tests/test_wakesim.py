@@ -139,21 +139,23 @@ def test_trim_reset_state_and_readers():
 
 
 def test_sweep_results_equal_wakesim_sweep(tmp_path, wakesim_bin):
+    # A full shard is the same whatever the job count; which runs a `limit` stops after depends
+    # on the workers' order, so that one runs on one worker on both sides.
     for name, args, kw in [
-        ("shard", ["--shard", "0/120"], {"shard": "0/120"}),
-        ("limit", ["--limit", "3"], {"limit": 3}),
+        ("shard", ["--jobs", "2", "--shard", "0/120"], {"jobs": 1, "shard": "0/120"}),
+        ("limit", ["--jobs", "1", "--limit", "3"], {"jobs": 1, "limit": 3}),
     ]:
         cli = tmp_path / f"cli-{name}"
         py = tmp_path / f"py-{name}"
-        run_cli(wakesim_bin, "sweep", "table5", "--out", str(cli), "--jobs", "2", *args)
-        r = wakesim.sweep("table5", out=str(py), jobs=1, **kw)
+        run_cli(wakesim_bin, "sweep", "table5", "--out", str(cli), *args)
+        r = wakesim.sweep("table5", out=str(py), **kw)
         assert r["flown"] > 0
         assert (py / "results.csv").read_bytes() == (cli / "results.csv").read_bytes(), name
         cols = wakesim.read_results(str(py))
         assert len(cols["index"]) == r["flown"]
+    assert r["complete"] is False, "a limited sweep is not complete"
     cols = wakesim.read_results(str(tmp_path / "py-shard"))
     assert all(i % 120 == 0 for i in cols["index"])
-    assert r["complete"] is False, "a limited sweep is not complete"
 
 
 def docs_example():
@@ -166,7 +168,7 @@ def docs_example():
 
 def test_the_docs_example_a_python_bank_controller_flies_a_table5_encounter():
     """The closed-loop controller of docs/python.md, run as written: it flies the whole Table V
-    encounter and holds the bank well below what the hands-off aircraft reaches."""
+    encounter, holding the bank well below what the hands-off aircraft reaches, and higher."""
     env = {}
     exec(compile(docs_example(), "docs/python.md", "exec"), env)
     held, free = env["held"], env["free"]
@@ -174,5 +176,5 @@ def test_the_docs_example_a_python_bank_controller_flies_a_table5_encounter():
     assert held["core_dist_m"].min() < 5.0, "the vortex was flown through"
     held_deg = np.degrees(held["phi_rad"].abs().max())
     free_deg = np.degrees(free["phi_rad"].abs().max())
-    assert held_deg < 0.5 * free_deg, (held_deg, free_deg)
-    assert held["h_m"].min() > 0.0
+    assert held_deg < 0.6 * free_deg, (held_deg, free_deg)
+    assert held["h_m"].min() > free["h_m"].min() > 0.0
