@@ -156,7 +156,7 @@ fn wake_map_writes_csv_and_png_with_the_right_signs() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "dy_m,dz_m,cl_roll,cm_pitch,cn_yaw,cx,cy,cz"
+        "dy_m,dz_m,wake_cl,wake_cm,wake_cn,wake_cx,wake_cy,wake_cz"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
