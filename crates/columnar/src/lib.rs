@@ -211,6 +211,13 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ColumnarError + '_ {
     }
 }
 
+/// Write the footer of `tmp`, put it on disk, and only then give it its final name.
+fn complete(w: ArrowWriter<File>, tmp: &Path, path: &Path) -> Result<()> {
+    let file = w.into_inner().map_err(pq(tmp))?;
+    file.sync_all().map_err(io(tmp))?;
+    std::fs::rename(tmp, path).map_err(io(path))
+}
+
 /// Write `table` to `path` (through a `.partial` file renamed at the end).
 pub fn write_table(path: &Path, table: &Table) -> Result<()> {
     let rows = table.rows();
@@ -240,9 +247,7 @@ pub fn write_table(path: &Path, table: &Table) -> Result<()> {
         let file = File::create(&tmp).map_err(io(&tmp))?;
         let mut w = ArrowWriter::try_new(file, schema, Some(properties())).map_err(pq(&tmp))?;
         w.write(&batch).map_err(pq(&tmp))?;
-        let file = w.into_inner().map_err(pq(&tmp))?;
-        file.sync_all().map_err(io(&tmp))?;
-        std::fs::rename(&tmp, path).map_err(io(path))
+        complete(w, &tmp, path)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -399,9 +404,7 @@ impl F64Stream {
         let Some(w) = self.writer.take() else {
             return Ok(());
         };
-        let file = w.into_inner().map_err(pq(&self.tmp))?;
-        file.sync_all().map_err(io(&self.tmp))?;
-        std::fs::rename(&self.tmp, &self.path).map_err(io(&self.path))
+        complete(w, &self.tmp, &self.path)
     }
 }
 
