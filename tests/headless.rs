@@ -389,3 +389,146 @@ fn render_refuses_a_timeseries_without_a_cockpit_column() {
     );
     assert!(!d.path().join("f.png").exists());
 }
+
+#[test]
+fn run_length_is_bounded_whatever_the_inputs_file_or_flags_ask() {
+    // A last tick of u64::MAX used to wrap the run to 0 ticks and exit 0.
+    assert_clean_failure(
+        &["run", "--inputs", "i.csv"],
+        &[("i.csv", "tick,wheel\n0,0\n18446744073709551615,0.1\n")],
+        &["i.csv:3", "tick", "longest run"],
+    );
+    // Within the tick bound, but longer than ten hours at the scenario's 200 Hz.
+    assert_clean_failure(
+        &["run", "--inputs", "i.csv"],
+        &[("i.csv", "tick,wheel\n0,0\n30000000,0.1\n")],
+        &["i.csv:3", "36000 s"],
+    );
+    assert_clean_failure(&["run", "--duration-s", "1e300"], &[], &["sim.duration_s"]);
+    // An endless device is refused before it is read (it used to fill memory).
+    assert_clean_failure(
+        &["run", "--inputs", "/dev/zero"],
+        &[],
+        &["/dev/zero", "not a regular file"],
+    );
+    // `fly` holds --duration-s to run's bound before it opens a window.
+    let d = tmp();
+    let o = wakesim(d.path(), &["fly", "--duration-s", "1e300"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("at most 36000"), "{}", stderr(&o));
+    let o = wakesim(
+        d.path(),
+        &["sweep", "table5", "--jobs", "100000", "--out", "s"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("1 to 1024"), "{}", stderr(&o));
+    assert!(!d.path().join("s").exists());
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly_without_a_panic() {
+    use std::process::{Command, Stdio};
+    let d = tmp();
+    let mut child = Command::new(wakesim_bin())
+        .args(["trim", "--json", "--modes"])
+        .current_dir(d.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reader goes away before the first line is written (as `| head -0` does).
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert!(
+        !err.contains("panicked") && !err.contains("Broken pipe"),
+        "{err}"
+    );
+    assert_eq!(o.status.code(), Some(141), "{err}");
+}
+
+#[test]
+fn the_next_run_removes_the_hidden_directory_a_killed_run_left() {
+    let d = tmp();
+    // pid_max on Linux is at most 2^22, so no process has this id.
+    let dead = d.path().join(".killed.partial-4194305");
+    fs::create_dir_all(&dead).unwrap();
+    fs::write(dead.join("timeseries.csv"), "t_s\n0\n").unwrap();
+    let o = wakesim(d.path(), &["run", "--duration-s", "0.5", "--out", "next"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !dead.exists(),
+        "the killed run's partial directory is still there"
+    );
+    assert!(d.path().join("next/summary.json").exists());
+}
+
+/// The 1-based line of the first line of `text` that starts with `prefix`.
+fn line_starting(text: &str, prefix: &str) -> usize {
+    text.lines()
+        .position(|l| l.trim_start().starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line starting with {prefix}"))
+        + 1
+}
+
+#[test]
+fn impossible_and_absurd_values_name_file_line_and_field() {
+    // A range check after parsing (sim.rate_hz) names the scenario file's line.
+    let bad = SCENARIO.replace("rate_hz = 200.0", "rate_hz = 5.0");
+    let line = line_starting(&bad, "rate_hz = 5.0");
+    assert_clean_failure(
+        &["run", "--scenario", "s.toml"],
+        &[("s.toml", &bad)],
+        &[&format!("s.toml:{line}:"), "sim.rate_hz", "50 to 1000"],
+    );
+    // In an aircraft file beside the scenario: its own line.
+    let sc = SCENARIO.replace("aircraft = \"learjet23\"", "aircraft = \"lj.toml\"");
+    let ac = AIRCRAFT.replace("weight_lbf = 10500.0", "weight_lbf = -10500.0");
+    let line = line_starting(&ac, "weight_lbf = -10500.0");
+    assert_clean_failure(
+        &["run", "--scenario", "s.toml"],
+        &[("s.toml", &sc), ("lj.toml", &ac)],
+        &[&format!("lj.toml:{line}:"), "mass.weight_lbf"],
+    );
+    // Absurd finite values that pass a sign check.
+    for (from, to, field) in [
+        ("span_ft = ", "span_ft = 1e300 #", "geometry.span_ft"),
+        ("cm_qhat = ", "cm_qhat = -1e300 #", "aero.cm_qhat"),
+    ] {
+        let ac = AIRCRAFT.replacen(from, to, 1);
+        let line = line_starting(&ac, to.trim_end_matches(" #"));
+        assert_clean_failure(
+            &["run", "--scenario", "s.toml"],
+            &[("s.toml", &sc), ("lj.toml", &ac)],
+            &[&format!("lj.toml:{line}:"), field],
+        );
+    }
+    // A one-point table and a spool time constant of zero.
+    let ac = AIRCRAFT.replace(
+        "spool_tau_table_pct_s = [[53.0, 3.5], [70.0, 2.0], [85.0, 1.2], [100.0, 1.0]]",
+        "spool_tau_table_pct_s = [[53.0, 0.0], [100.0, 1.0]]",
+    );
+    assert_clean_failure(
+        &["run", "--scenario", "s.toml"],
+        &[("s.toml", &sc), ("lj.toml", &ac)],
+        &["lj.toml:", "engines.spool_tau_table_pct_s", "0.05 to 60 s"],
+    );
+    let ac = AIRCRAFT.replace(
+        "spool_tau_table_pct_s = [[53.0, 3.5], [70.0, 2.0], [85.0, 1.2], [100.0, 1.0]]",
+        "spool_tau_table_pct_s = [[53.0, 3.5]]",
+    );
+    assert_clean_failure(
+        &["run", "--scenario", "s.toml"],
+        &[("s.toml", &sc), ("lj.toml", &ac)],
+        &["lj.toml", "at least two"],
+    );
+    // A campaign's value: its line too.
+    let c = include_str!("../config/campaigns/table5.toml");
+    let bad = c.replacen("gamma0_m2ps = ", "gamma0_m2ps = -1.0 #", 1);
+    let line = line_starting(&bad, "gamma0_m2ps = -1.0");
+    assert_clean_failure(
+        &["sweep", "c.toml"],
+        &[("c.toml", &bad)],
+        &[&format!("c.toml:{line}:"), "gamma0_m2ps"],
+    );
+}

@@ -315,3 +315,94 @@ fn a_motion_link_that_cannot_send_is_reported_not_only_counted() {
         serde_json::from_slice(&fs::read(d.path().join("r/summary.json")).unwrap()).unwrap();
     assert_eq!(s["motion_udp_send_errors"], 40, "{s}");
 }
+
+#[test]
+fn washout_streams_a_spreadsheet_csv_and_a_damaged_one_leaves_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    let header = "t_s,fx_pilot_mps2,fy_pilot_mps2,fz_pilot_mps2,p_radps,q_radps,r_radps,pdot_radps2,qdot_radps2,rdot_radps2";
+    let mut plain = format!("{header}\n");
+    for k in 0..400 {
+        let t = k as f64 * 0.005;
+        plain.push_str(&format!("{t},0.1,0,-9.81,0,0.01,0,0,0,0\n"));
+    }
+    fs::write(d.path().join("plain.csv"), &plain).unwrap();
+    // The same rows as Excel writes them: a byte-order mark, a quoted header, CRLF.
+    let quoted: Vec<String> = header.split(',').map(|c| format!("\"{c}\"")).collect();
+    let excel = format!(
+        "\u{feff}{}\r\n{}",
+        quoted.join(","),
+        plain
+            .lines()
+            .skip(1)
+            .map(|l| format!("{l}\r\n"))
+            .collect::<String>()
+    );
+    fs::write(d.path().join("excel.csv"), excel).unwrap();
+    for (i, o) in [("plain.csv", "a.csv"), ("excel.csv", "b.csv")] {
+        let r = wakesim(d.path(), &["washout", "--input", i, "--out", o]);
+        assert!(r.status.success(), "{i}: {}", stderr(&r));
+    }
+    let a = fs::read(d.path().join("a.csv")).unwrap();
+    assert_eq!(a, fs::read(d.path().join("b.csv")).unwrap());
+    assert_eq!(String::from_utf8_lossy(&a).lines().count(), 401);
+    // A damaged row far into the file: exit 2 with its line, no output and no hidden partial
+    // file, and an earlier output of the same name is left as it was.
+    let damaged = plain.replacen("1.5,0.1,0,-9.81", "1.5,0.1,zero,-9.81", 1);
+    fs::write(d.path().join("damaged.csv"), damaged).unwrap();
+    let r = wakesim(
+        d.path(),
+        &["washout", "--input", "damaged.csv", "--out", "a.csv"],
+    );
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("damaged.csv:302: fy_pilot_mps2"),
+        "{}",
+        stderr(&r)
+    );
+    assert_eq!(fs::read(d.path().join("a.csv")).unwrap(), a);
+    let r = wakesim(
+        d.path(),
+        &["washout", "--input", "damaged.csv", "--out", "c.csv"],
+    );
+    assert_eq!(r.status.code(), Some(2));
+    assert!(!d.path().join("c.csv").exists());
+    let hidden: Vec<_> = fs::read_dir(d.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+    // A device that never ends is refused before it is read.
+    let r = wakesim(
+        d.path(),
+        &["washout", "--input", "/dev/zero", "--out", "z.csv"],
+    );
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr(&r).contains("not a regular file"), "{}", stderr(&r));
+}
+
+#[test]
+fn safe_replaces_its_own_output_and_refuses_a_directory_holding_anything_else() {
+    let d = tempfile::tempdir().unwrap();
+    let o = wakesim(d.path(), &["safe", "--out", "s"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wakesim(d.path(), &["safe", "--out", "s"]);
+    assert!(
+        o.status.success(),
+        "a second safe into its own output: {}",
+        stderr(&o)
+    );
+    fs::write(d.path().join("s/notes.txt"), "mine").unwrap();
+    let o = wakesim(d.path(), &["safe", "--out", "s"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("notes.txt"), "{}", stderr(&o));
+    assert_eq!(
+        fs::read_to_string(d.path().join("s/notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(d.path().join("s/safe.csv").exists());
+    // A failed evaluation (an impossible rate) leaves no directory.
+    let o = wakesim(d.path(), &["safe", "--out", "t", "--rate-hz", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!d.path().join("t").exists());
+}

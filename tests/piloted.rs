@@ -303,3 +303,81 @@ fn campaign_flown_in_the_cockpit_records_and_rates_each_run() {
         );
     }
 }
+
+#[test]
+fn fly_and_render_are_quiet_when_they_work_and_clear_without_a_graphics_driver() {
+    let d = tempfile::tempdir().unwrap();
+    let (_x, display) = start_xvfb();
+    let fly = |extra: &[(&str, &str)], record: &str| {
+        let mut c = Command::new(wakesim_bin());
+        c.args([
+            "fly",
+            "--duration-s",
+            "0.5",
+            "--record",
+            record,
+            "--size",
+            "320x200",
+        ])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        // As on CI and over ssh: no login session.
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .current_dir(d.path());
+        for (k, v) in extra {
+            c.env(k, v);
+        }
+        c.output().unwrap()
+    };
+    // A successful flight prints no driver noise (Mesa's device-select layer used to make
+    // libwayland print "XDG_RUNTIME_DIR is invalid or not set" twice).
+    let o = fly(&[], "ok");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("XDG_RUNTIME_DIR"), "{}", stderr(&o));
+    let o = Command::new(wakesim_bin())
+        .args([
+            "render", "ok", "--at-s", "0.2", "--out", "f.png", "--size", "320x200",
+        ])
+        .env_remove("XDG_RUNTIME_DIR")
+        .current_dir(d.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("XDG_RUNTIME_DIR"), "{}", stderr(&o));
+    // No driver at all (the Vulkan loader finds no ICD and GL is not tried): both commands say
+    // which packages to install and that `wakesim run` needs none; nothing is recorded.
+    let none = [
+        ("VK_ICD_FILENAMES", "/nonexistent/icd.json"),
+        ("VK_DRIVER_FILES", "/nonexistent/icd.json"),
+        ("WGPU_BACKEND", "vulkan"),
+    ];
+    let o = fly(&none, "none");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    for want in ["mesa-vulkan-drivers", "wakesim run"] {
+        assert!(
+            stderr(&o).contains(want),
+            "fly: no `{want}` in: {}",
+            stderr(&o)
+        );
+    }
+    assert!(!d.path().join("none").exists());
+    let mut c = Command::new(wakesim_bin());
+    c.args([
+        "render", "ok", "--at-s", "0.2", "--out", "g.png", "--size", "320x200",
+    ])
+    .current_dir(d.path());
+    for (k, v) in none {
+        c.env(k, v);
+    }
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    for want in ["mesa-vulkan-drivers", "wakesim run"] {
+        assert!(
+            stderr(&o).contains(want),
+            "render: no `{want}` in: {}",
+            stderr(&o)
+        );
+    }
+    assert!(!d.path().join("g.png").exists());
+}

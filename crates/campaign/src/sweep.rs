@@ -32,6 +32,9 @@ pub const RESULTS_PARQUET_FILE: &str = "results.parquet";
 /// The lock a sweep holds on its directory while it writes there (an advisory `flock`, released
 /// by the kernel when the process ends, however it ends). Left in place afterwards: removing it
 /// would race with the next sweep that opens it.
+/// The most workers one sweep starts: each is a thread with its own simulation, and far more
+/// threads than cores only costs memory.
+pub const MAX_JOBS: usize = 1024;
 pub const LOCK_FILE: &str = "sweep.lock";
 pub const MANIFEST_FILE: &str = "sweep.json";
 pub const CAMPAIGN_FILE: &str = "campaign.toml";
@@ -404,6 +407,12 @@ pub fn sweep(
     opts: &SweepOptions,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<SweepReport> {
+    if opts.jobs > MAX_JOBS {
+        return Err(CampaignError::Mismatch(format!(
+            "jobs {}: expected 1 to {MAX_JOBS} workers (one per core is fastest)",
+            opts.jobs
+        )));
+    }
     let setup = inputs.setup;
     // Held to the end of this call, the final sort included.
     let _lock = SweepLock::acquire(dir, opts.wait_for_lock)?;
@@ -556,6 +565,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, parquet: bool) -> Result<MergeReport>
             "merge: no shard directories given".into(),
         ));
     };
+    refuse_out_among_inputs(dirs, out)?;
     let m0 = read_manifest(first)?;
     let setup = setup_from_dir(first)?;
     if setup.plans.len() as u64 != m0.runs {
@@ -631,9 +641,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path, parquet: bool) -> Result<MergeReport>
             if missing.len() > 12 { ", ..." } else { "" }
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| CampaignError::io(out, e))?;
+    // Everything is written into a hidden sibling and renamed into place at the end, so a
+    // failed merge (a full disk) leaves no directory that looks like a merged result.
+    let staged = MergeOutput::stage(out)?;
     for f in [CAMPAIGN_FILE, PILOT_FILE, SCENARIO_FILE] {
-        write(&out.join(f), &read(&first.join(f))?)?;
+        write(&staged.tmp.join(f), &read(&first.join(f))?)?;
     }
     let manifest = Manifest {
         shard: Shard::ALL,
@@ -641,15 +653,134 @@ pub fn merge(dirs: &[PathBuf], out: &Path, parquet: bool) -> Result<MergeReport>
     };
     let json = serde_json::to_string_pretty(&manifest)
         .map_err(|e| CampaignError::Mismatch(e.to_string()))?;
-    write_atomic(&out.join(MANIFEST_FILE), &(json + "\n"))?;
-    write_atomic(&out.join(RESULTS_FILE), &results::sorted_text(&mut all))?;
+    write(&staged.tmp.join(MANIFEST_FILE), &(json + "\n"))?;
+    write(
+        &staged.tmp.join(RESULTS_FILE),
+        &results::sorted_text(&mut all),
+    )?;
     if any_parquet {
-        write_parquet(out, &all, &manifest)?;
+        write_parquet(&staged.tmp, &all, &manifest)?;
     }
+    staged.commit()?;
     Ok(MergeReport {
         runs: setup.plans.len() as u64,
         inputs: dirs.len(),
     })
+}
+
+/// The files a merged directory holds: an existing `--out` may be replaced only if it holds
+/// nothing else (an earlier merge), never a shard's own files or anything a user put there.
+const MERGED_FILES: [&str; 6] = [
+    CAMPAIGN_FILE,
+    PILOT_FILE,
+    SCENARIO_FILE,
+    MANIFEST_FILE,
+    RESULTS_FILE,
+    RESULTS_PARQUET_FILE,
+];
+
+/// `merge --out` must never write into one of its inputs (nor into a directory inside one, nor
+/// above one).
+fn refuse_out_among_inputs(dirs: &[PathBuf], out: &Path) -> Result<()> {
+    let canon = |p: &Path| std::fs::canonicalize(p).ok();
+    let out_c = match canon(out) {
+        Some(c) => c,
+        // Not there yet: compare its parent's real path joined with its name.
+        None => {
+            let parent = out
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            match (canon(parent), out.file_name()) {
+                (Some(p), Some(n)) => p.join(n),
+                _ => return Ok(()),
+            }
+        }
+    };
+    for d in dirs {
+        if let Some(dc) = canon(d)
+            && (out_c.starts_with(&dc) || dc.starts_with(&out_c))
+        {
+            return Err(CampaignError::Mismatch(format!(
+                "merge --out {}: it is (or holds, or lies inside) the input {}; a merge never \
+                 writes over its shards: choose a new directory",
+                out.display(),
+                d.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// A merge's output, written into a hidden sibling of `--out` and renamed into place.
+struct MergeOutput {
+    tmp: PathBuf,
+    out: PathBuf,
+    done: bool,
+}
+
+impl MergeOutput {
+    fn stage(out: &Path) -> Result<MergeOutput> {
+        if out.exists() {
+            let entries = std::fs::read_dir(out).map_err(|e| CampaignError::io(out, e))?;
+            for e in entries {
+                let e = e.map_err(|e| CampaignError::io(out, e))?;
+                let name = e.file_name().to_string_lossy().to_string();
+                if !MERGED_FILES.contains(&name.as_str()) {
+                    return Err(CampaignError::Mismatch(format!(
+                        "merge --out {}: it exists and holds {name}, which no merge writes; \
+                         choose a new directory or remove it",
+                        out.display()
+                    )));
+                }
+            }
+        }
+        let parent = out
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(|e| CampaignError::io(parent, e))?;
+        let name = out
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_else(|| "merged".into());
+        let tmp = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        if tmp.exists() {
+            std::fs::remove_dir_all(&tmp).map_err(|e| CampaignError::io(&tmp, e))?;
+        }
+        std::fs::create_dir(&tmp).map_err(|e| CampaignError::io(&tmp, e))?;
+        Ok(MergeOutput {
+            tmp,
+            out: out.to_path_buf(),
+            done: false,
+        })
+    }
+
+    /// Replace `--out` (empty, absent, or an earlier merge) by the staged directory.
+    fn commit(mut self) -> Result<()> {
+        for f in MERGED_FILES {
+            let p = self.tmp.join(f);
+            if p.exists() {
+                std::fs::File::open(&p)
+                    .and_then(|f| f.sync_all())
+                    .map_err(|e| CampaignError::io(&p, e))?;
+            }
+        }
+        if self.out.exists() {
+            std::fs::remove_dir_all(&self.out).map_err(|e| CampaignError::io(&self.out, e))?;
+        }
+        std::fs::rename(&self.tmp, &self.out).map_err(|e| CampaignError::io(&self.out, e))?;
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for MergeOutput {
+    fn drop(&mut self) {
+        if !self.done {
+            std::fs::remove_dir_all(&self.tmp).ok();
+        }
+    }
 }
 
 /// The run setup of a sweep directory, from its own (resolved) files.

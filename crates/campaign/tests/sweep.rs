@@ -124,6 +124,45 @@ fn one_machine_and_n_shards_give_identical_merged_results() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("results.parquet") && e.contains("shard1"), "{e}");
+    // --out is never one of the inputs (nor inside or above one); the shard is left as it was.
+    columnar::write_table(&shards[1].join(sweep::RESULTS_PARQUET_FILE), &t).unwrap();
+    let before = results(&shards[0]);
+    for out in [
+        shards[0].clone(),
+        shards[0].join("sub"),
+        tmp.path().to_path_buf(),
+    ] {
+        let e = sweep::merge(&shards, &out, false).unwrap_err().to_string();
+        assert!(
+            e.contains("never") && e.contains("writes over its shards"),
+            "{e}"
+        );
+    }
+    assert_eq!(results(&shards[0]), before);
+    assert!(!shards[0].join("sub").exists());
+    // An earlier merge is replaced whole; a directory holding anything else is refused and kept.
+    std::fs::write(merged.join(sweep::RESULTS_FILE), "stale").unwrap();
+    sweep::merge(&shards, &merged, true).unwrap();
+    assert_eq!(results(&whole), results(&merged));
+    assert_eq!(pq(&whole), pq(&merged));
+    let foreign = tmp.path().join("notes");
+    std::fs::create_dir(&foreign).unwrap();
+    std::fs::write(foreign.join("todo.txt"), "mine").unwrap();
+    let e = sweep::merge(&shards, &foreign, false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("todo.txt"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("todo.txt")).unwrap(),
+        "mine"
+    );
+    // No hidden staging directory is left behind by the failed or finished merges.
+    let hidden: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
     // Merging the single machine's directory changes nothing either.
     let again = tmp.path().join("again");
     sweep::merge(std::slice::from_ref(&whole), &again, false).unwrap();

@@ -30,9 +30,16 @@ impl SurfaceRenderer {
         let instance = wgpu::Instance::new(
             wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(window.clone())),
         );
-        let surface = instance
-            .create_surface(window.clone())
-            .map_err(|e| CockpitError::Surface(e.to_string()))?;
+        let surface = match instance.create_surface(window.clone()) {
+            Ok(s) => s,
+            // wgpu says only "failed to create surface for any enabled backend" when there is no
+            // driver at all: ask for any adapter, so that case gets the NoAdapter error (which
+            // names the packages to install), as the headless renderer does.
+            Err(e) => {
+                request_device(&instance, None)?;
+                return Err(CockpitError::Surface(e.to_string()));
+            }
+        };
         let (adapter, device, queue, errors) = request_device(&instance, Some(&surface))?;
         let caps = surface.get_capabilities(&adapter);
         // An sRGB format, so colours match the headless frames; fall back to what there is.

@@ -271,6 +271,16 @@ fn non_negative(field: &str, v: f64) -> Result<(), AircraftDataError> {
 /// The Learjet engines' checks (only an aircraft of the derivative kind has them).
 fn validate_engines(e: &Engines) -> Result<(), AircraftDataError> {
     positive("engines.static_thrust_each_lbf", e.static_thrust_each_lbf)?;
+    // A spool time constant of zero or below makes the first-order lag divide by zero or run
+    // away; faster than 0.05 s is no turbine (the CJ610 needs seconds).
+    for [rpm, tau] in e.spool_tau_table_pct_s.points() {
+        check(
+            "engines.spool_tau_table_pct_s",
+            tau,
+            (0.05..=60.0).contains(&tau),
+            &format!("spool time constants of 0.05 to 60 s (the entry at {rpm} %)"),
+        )?;
+    }
     positive("engines.altitude_scale_m", e.altitude_scale_m)?;
     positive("engines.max_rpm_pct", e.max_rpm_pct)?;
     non_negative("engines.idle_thrust_fraction", e.idle_thrust_fraction)?;

@@ -14,8 +14,13 @@ pub struct Table1 {
 impl TryFrom<Vec<[f64; 2]>> for Table1 {
     type Error = String;
     fn try_from(points: Vec<[f64; 2]>) -> Result<Self, String> {
-        if points.is_empty() {
-            return Err("a table needs at least one [x, y] pair".into());
+        // One breakpoint is no table (it has no slope and clamps to one value): a constant is
+        // written as two breakpoints with the same y.
+        if points.len() < 2 {
+            return Err(format!(
+                "{} [x, y] breakpoint(s): a table needs at least two",
+                points.len()
+            ));
         }
         if points
             .iter()
@@ -79,5 +84,8 @@ mod tests {
     fn rejects_unsorted() {
         assert!(Table1::try_from(vec![[1.0, 0.0], [0.0, 1.0]]).is_err());
         assert!(Table1::try_from(vec![]).is_err());
+        // One breakpoint used to pass and then index past the end in `eval`.
+        let e = Table1::try_from(vec![[1.0, 0.0]]).unwrap_err();
+        assert!(e.contains("at least two"), "{e}");
     }
 }

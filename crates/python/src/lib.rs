@@ -10,14 +10,14 @@
 #[cfg(feature = "python")]
 mod py;
 
+use campaign::CampaignError;
 use campaign::sweep::{self, Shard, SweepInputs, SweepOptions, SweepReport};
-use campaign::{CampaignConfig, CampaignError, PilotConfig, RunSetup};
 use flight::PilotControls;
 use rundir::{RunDirError, RunInfo, RunWriter};
 use sim::presets::{self, PresetError};
 use sim::record::{self, Sample};
 use sim::{Scenario, ScenarioError, Sim, SimError};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// What can go wrong. `Input` kinds are the caller's to fix (Python `ValueError`); `Io` is the
@@ -44,27 +44,30 @@ pub enum Error {
     Parse { origin: String, message: String },
     #[error("{0}")]
     Invalid(String),
+    /// A scenario or campaign that did not load (`loader`: file, line and field).
+    #[error("{}", .0.full_message())]
+    Load(#[from] loader::LoadError),
 }
 
 impl Error {
     /// True when the error is the file system's, not the input's.
     pub fn is_io(&self) -> bool {
-        matches!(
-            self,
-            Error::Io { .. }
-                | Error::Campaign(CampaignError::Io { .. })
-                | Error::RunDir(RunDirError::Io { .. })
-        )
+        match self {
+            Error::Load(e) => e.is_io(),
+            e => matches!(
+                e,
+                Error::Io { .. }
+                    | Error::Campaign(CampaignError::Io { .. })
+                    | Error::RunDir(RunDirError::Io { .. })
+            ),
+        }
     }
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 fn read_text(p: &Path) -> Result<String> {
-    std::fs::read_to_string(p).map_err(|source| Error::Io {
-        path: p.display().to_string(),
-        source,
-    })
+    Ok(loader::read_text(p)?)
 }
 
 /// Embedded scenario names (`approach`, `table5-g1500-r15-300ft`, ...).
@@ -72,48 +75,11 @@ pub fn scenario_names() -> Vec<&'static str> {
     presets::SCENARIOS.iter().map(|(n, _)| *n).collect()
 }
 
-/// A scenario by embedded name or file path, resolved as `wakesim --scenario ARG` resolves it:
-/// an embedded name wins unless a file of that name exists; a file's aircraft is embedded or a
-/// `.toml` path relative to the scenario's folder.
+/// A scenario by embedded name or file path, resolved as `wakesim --scenario ARG` resolves it
+/// (the same `loader::scenario`): an embedded name wins unless a file of that name exists; a
+/// file's aircraft is embedded or a `.toml` path relative to the scenario's folder.
 pub fn load_scenario(arg: &str) -> Result<Scenario> {
-    let p = Path::new(arg);
-    if presets::scenario_toml(arg).is_some() && !p.is_file() {
-        return Ok(presets::scenario(arg)?);
-    }
-    if !p.is_file() {
-        return Err(Error::Invalid(format!(
-            "scenario `{arg}`: no such file, and not an embedded one ({})",
-            scenario_names().join(", ")
-        )));
-    }
-    let origin = p.display().to_string();
-    let mut sc = Scenario::from_toml(&read_text(p)?, &origin)?;
-    if sc.aircraft_data.is_none() {
-        if presets::aircraft_toml(&sc.aircraft).is_some() {
-            presets::resolve_embedded_aircraft(&mut sc)?;
-        } else if sc.aircraft.ends_with(".toml") {
-            let ap = p
-                .parent()
-                .map(|d| d.join(&sc.aircraft))
-                .unwrap_or_else(|| PathBuf::from(&sc.aircraft));
-            let a_origin = ap.display().to_string();
-            let data: flight::AircraftData =
-                toml::from_str(&read_text(&ap)?).map_err(|e| Error::Parse {
-                    origin: a_origin.clone(),
-                    message: e.to_string(),
-                })?;
-            data.validate().map_err(ScenarioError::from)?;
-            sc.aircraft_data = Some(data);
-        } else {
-            return Err(Error::Invalid(format!(
-                "scenario `{}`: unknown aircraft `{}`: expected `learjet23` or a path to an aircraft .toml file",
-                sc.name, sc.aircraft
-            )));
-        }
-    }
-    presets::resolve_data(&mut sc)?;
-    sc.validate()?;
-    Ok(sc)
+    Ok(loader::scenario(Some(Path::new(arg)))?)
 }
 
 /// The overrides `wakesim run` takes on the command line.
@@ -401,93 +367,13 @@ pub fn sample_row(s: &Sample) -> Vec<(&'static str, f64)> {
     record::COLUMNS.iter().map(|(n, f)| (*n, f(s))).collect()
 }
 
-/// Embedded campaigns by name, as `wakesim sweep NAME` knows them.
-const CAMPAIGNS: &[(&str, &str)] = &[
-    ("table5", presets::TABLE5_CAMPAIGN_TOML),
-    ("table5-sweep", presets::TABLE5_SWEEP_CAMPAIGN_TOML),
-];
+pub use loader::CampaignInputs;
 
-/// A campaign's setup and the texts it came from, loaded as `wakesim sweep ARG` loads it: a file
-/// if one exists at `arg`, else an embedded campaign; its scenario and pilot embedded or relative
-/// to the campaign's folder.
-pub struct CampaignInputs {
-    pub setup: RunSetup,
-    pub campaign_text: String,
-    pub pilot_text: String,
-}
-
-struct Loaded {
-    text: String,
-    origin: String,
-    dir: Option<PathBuf>,
-}
-
-fn load_named(
-    arg: &str,
-    embedded: &[(&str, &str)],
-    what: &str,
-    base: Option<&Path>,
-) -> Result<Loaded> {
-    let path = match base {
-        Some(b) if Path::new(arg).is_relative() => b.join(arg),
-        _ => PathBuf::from(arg),
-    };
-    if path.exists() {
-        return Ok(Loaded {
-            text: read_text(&path)?,
-            origin: path.display().to_string(),
-            dir: path.parent().map(Path::to_path_buf),
-        });
-    }
-    if let Some((name, text)) = embedded.iter().find(|(n, _)| *n == arg) {
-        return Ok(Loaded {
-            text: text.to_string(),
-            origin: format!("embedded config/{what}/{name}.toml"),
-            dir: None,
-        });
-    }
-    let names: Vec<&str> = embedded.iter().map(|(n, _)| *n).collect();
-    Err(Error::Invalid(format!(
-        "{what} `{arg}`: no such file ({}), and not an embedded one ({})",
-        path.display(),
-        names.join(", ")
-    )))
-}
-
+/// A campaign's setup and the texts it came from, loaded as `wakesim sweep ARG` loads it (the
+/// same `loader::campaign`): a file if one exists at `arg`, else an embedded campaign; its
+/// scenario and pilot embedded or relative to the campaign's folder.
 pub fn load_campaign(arg: &str) -> Result<CampaignInputs> {
-    let c = load_named(arg, CAMPAIGNS, "campaigns", None)?;
-    let config = CampaignConfig::from_toml(&c.text, &c.origin)?;
-    let embedded_scenario = presets::scenario_toml(&config.scenario).is_some()
-        && c.dir
-            .as_ref()
-            .is_none_or(|d| !d.join(&config.scenario).exists());
-    let scenario = if embedded_scenario {
-        presets::scenario(&config.scenario)?
-    } else {
-        let p = c
-            .dir
-            .as_deref()
-            .map(|d| d.join(&config.scenario))
-            .unwrap_or_else(|| PathBuf::from(&config.scenario));
-        load_scenario(&p.display().to_string())?
-    };
-    let p = load_named(
-        &config.pilot,
-        &[("default", presets::DEFAULT_PILOT_TOML)],
-        "pilot",
-        c.dir.as_deref(),
-    )?;
-    let pilot = PilotConfig::from_toml(&p.text, &p.origin)?;
-    let table4 = toml::from_str(presets::TABLE4_TOML).map_err(|e| Error::Parse {
-        origin: "embedded config/turbulence/table4.toml".into(),
-        message: e.to_string(),
-    })?;
-    let setup = RunSetup::new(config, scenario, pilot, Some(table4))?;
-    Ok(CampaignInputs {
-        setup,
-        campaign_text: c.text,
-        pilot_text: p.text,
-    })
+    Ok(loader::campaign(arg)?)
 }
 
 /// The options of `wakesim sweep` (jobs None: one per core).
@@ -511,13 +397,14 @@ pub fn run_sweep(campaign: &str, out: &Path, a: &SweepArgs) -> Result<SweepRepor
     };
     let jobs = a.jobs.unwrap_or_else(|| {
         std::thread::available_parallelism()
-            .map(|n| n.get())
+            .map(|n| n.get().min(sweep::MAX_JOBS))
             .unwrap_or(1)
     });
-    if jobs == 0 {
-        return Err(Error::Invalid(
-            "jobs 0: expected at least one worker".into(),
-        ));
+    if !(1..=sweep::MAX_JOBS).contains(&jobs) {
+        return Err(Error::Invalid(format!(
+            "jobs {jobs}: expected 1 to {} workers",
+            sweep::MAX_JOBS
+        )));
     }
     let inputs = SweepInputs {
         setup: &ci.setup,

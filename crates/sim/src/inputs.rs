@@ -6,6 +6,7 @@
 //! hold their trim value. A recorded `inputs.csv` has `tick`, `t_s` and every control, one row
 //! per tick, and replays exactly.
 
+use crate::scenario::{MAX_DURATION_S, MAX_RATE_HZ};
 use flight::{CONTROL_COLUMNS, PilotControls};
 use thiserror::Error;
 
@@ -34,10 +35,22 @@ struct Row {
 }
 
 /// Parsed control schedule.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct InputSchedule {
     pub time_base: TimeBase,
     rows: Vec<Row>,
+    /// The file (for errors about the schedule as a whole).
+    origin: String,
+    /// The physical line of the last row.
+    last_line: usize,
+}
+
+/// Two schedules are equal when they play the same controls (where they were read from and on
+/// which lines is not part of that).
+impl PartialEq for InputSchedule {
+    fn eq(&self, other: &Self) -> bool {
+        self.time_base == other.time_base && self.rows == other.rows
+    }
 }
 
 fn parse_value(s: &str, is_bool: bool) -> Option<f64> {
@@ -161,6 +174,7 @@ impl InputSchedule {
             }
         }
         let mut rows: Vec<Row> = Vec::new();
+        let mut last_line = header_line;
         for rec in records {
             let (n, rec) = rec.map_err(csv_err)?;
             let fields: Vec<&str> = rec.iter().map(str::trim).collect();
@@ -202,6 +216,22 @@ impl InputSchedule {
                         )
                     })?,
             };
+            // Bounded here so that no tick count derived from the file can overflow; the run's
+            // own rate is checked against MAX_DURATION_S by `span_ticks`.
+            let (limit, what) = match time_base {
+                TimeBase::Tick => (MAX_DURATION_S * MAX_RATE_HZ, "ticks"),
+                TimeBase::Time => (MAX_DURATION_S, "s"),
+            };
+            if key > limit {
+                return Err(err(
+                    n,
+                    names[0],
+                    format!("{key} is beyond the longest run"),
+                    &format!(
+                        "at most {limit} {what} ({MAX_DURATION_S} s, the bound of sim.duration_s)"
+                    ),
+                ));
+            }
             if let Some(prev) = rows.last().filter(|p| key <= p.key) {
                 return Err(err(
                     n,
@@ -257,6 +287,7 @@ impl InputSchedule {
                 }
             }
             rows.push(Row { key, values });
+            last_line = n;
         }
         if rows.is_empty() {
             return Err(err(
@@ -266,17 +297,39 @@ impl InputSchedule {
                 "at least one row of control values",
             ));
         }
-        Ok(InputSchedule { time_base, rows })
+        Ok(InputSchedule {
+            time_base,
+            rows,
+            origin: origin.to_string(),
+            last_line,
+        })
     }
 
     /// Number of ticks the schedule covers at a rate: its last tick + 1 (tick files) or its last
-    /// time (time files).
-    pub fn span_ticks(&self, dt_s: f64) -> u64 {
+    /// time (time files). A schedule longer than `MAX_DURATION_S` at this rate is refused, naming
+    /// the file and the line of its last row.
+    pub fn span_ticks(&self, dt_s: f64) -> Result<u64, InputError> {
         let last = self.rows.last().map(|r| r.key).unwrap_or(0.0);
-        match self.time_base {
-            TimeBase::Tick => last as u64 + 1,
-            TimeBase::Time => (last / dt_s).round() as u64 + 1,
+        let (ticks, field) = match self.time_base {
+            TimeBase::Tick => (last + 1.0, "tick"),
+            TimeBase::Time => ((last / dt_s).round() + 1.0, "t_s"),
+        };
+        let span_s = (ticks - 1.0) * dt_s;
+        if !(span_s.is_finite() && span_s <= MAX_DURATION_S) {
+            return Err(InputError {
+                origin: self.origin.clone(),
+                line: self.last_line,
+                field: field.into(),
+                problem: format!(
+                    "the last row, {last}, makes a run of {span_s} s at {} Hz",
+                    1.0 / dt_s
+                ),
+                expected: format!(
+                    "a run of at most {MAX_DURATION_S} s (the bound of sim.duration_s)"
+                ),
+            });
         }
+        Ok(ticks as u64)
     }
 
     /// A player that walks the schedule tick by tick.
@@ -397,7 +450,7 @@ mod tests {
         let sch = InputSchedule::parse(&s, "inputs.csv").unwrap();
         let mut p = sch.player(0.005);
         assert_eq!(p.controls(1, &PilotControls::NEUTRAL), c);
-        assert_eq!(sch.span_ticks(0.005), 2);
+        assert_eq!(sch.span_ticks(0.005), Ok(2));
     }
 
     #[test]
@@ -429,6 +482,28 @@ mod tests {
         // An unterminated quote is a CSV error with its line, not a panic.
         let e = InputSchedule::parse("tick,wheel\n0,\"0.1\n", "d.csv").unwrap_err();
         assert_eq!(e.field, "row", "{e}");
+    }
+
+    #[test]
+    fn a_schedule_longer_than_the_longest_run_is_refused_with_its_line() {
+        // A last tick of u64::MAX used to wrap the run length to 0 ticks.
+        let e =
+            InputSchedule::parse("tick,wheel\n0,0\n18446744073709551615,0\n", "a.csv").unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (3, "tick"), "{e}");
+        let e = InputSchedule::parse("t_s,wheel\n0,0\n1e300,0\n", "b.csv").unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (3, "t_s"), "{e}");
+        // Within the tick bound but too long at a slow rate: refused by span_ticks.
+        let sch = InputSchedule::parse("# long\ntick,wheel\n0,0\n20000000,0\n", "c.csv").unwrap();
+        let e = sch.span_ticks(1.0 / 50.0).unwrap_err();
+        assert_eq!(
+            (e.origin.as_str(), e.line, e.field.as_str()),
+            ("c.csv", 4, "tick"),
+            "{e}"
+        );
+        assert_eq!(sch.span_ticks(1.0 / 1000.0), Ok(20_000_001));
+        // The longest run itself is accepted.
+        let sch = InputSchedule::parse("t_s,wheel\n0,0\n36000,0\n", "d.csv").unwrap();
+        assert_eq!(sch.span_ticks(0.005), Ok(7_200_001));
     }
 
     #[test]

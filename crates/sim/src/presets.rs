@@ -18,6 +18,15 @@ pub const TABLE5_SWEEP_CAMPAIGN_TOML: &str =
     include_str!("../../../config/campaigns/table5-sweep.toml");
 pub const DEFAULT_PILOT_TOML: &str = include_str!("../../../config/pilot/default.toml");
 
+/// Embedded campaigns by name (`wakesim sweep table5` works without a file).
+pub const CAMPAIGNS: &[(&str, &str)] = &[
+    ("table5", TABLE5_CAMPAIGN_TOML),
+    ("table5-sweep", TABLE5_SWEEP_CAMPAIGN_TOML),
+];
+
+/// Embedded pilot models by name (a campaign's `pilot = "default"`).
+pub const PILOTS: &[(&str, &str)] = &[("default", DEFAULT_PILOT_TOML)];
+
 /// Embedded scenarios by name (`--scenario NAME` works without a file).
 pub const SCENARIOS: &[(&str, &str)] = &[
     ("approach", APPROACH_TOML),

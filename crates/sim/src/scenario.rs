@@ -197,6 +197,14 @@ fn check(field: &str, value: f64, ok: bool, expected: &str) -> Result<(), Scenar
     }
 }
 
+/// The longest run a scenario, `--duration-s` or an inputs file may ask for: ten hours, far
+/// beyond any approach or campaign run, and small enough that a tick count never overflows.
+pub const MAX_DURATION_S: f64 = 36_000.0;
+/// The fastest simulation rate (`sim.rate_hz`).
+pub const MAX_RATE_HZ: f64 = 1000.0;
+/// The slowest simulation rate (`sim.rate_hz`).
+pub const MIN_RATE_HZ: f64 = 50.0;
+
 impl Scenario {
     /// Parse a scenario; `origin` names the file in errors (toml gives line and column).
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
@@ -213,13 +221,13 @@ impl Scenario {
         check(
             "sim.rate_hz",
             s.rate_hz,
-            (50.0..=1000.0).contains(&s.rate_hz),
+            (MIN_RATE_HZ..=MAX_RATE_HZ).contains(&s.rate_hz),
             "50 to 1000 Hz",
         )?;
         check(
             "sim.duration_s",
             s.duration_s,
-            s.duration_s > 0.0 && s.duration_s <= 36_000.0,
+            s.duration_s > 0.0 && s.duration_s <= MAX_DURATION_S,
             "a duration in (0, 36000] s",
         )?;
         if let Some(o) = s.output_rate_hz {

@@ -43,7 +43,7 @@ fn replay(name: &str, inputs: &str) -> Result<String, String> {
     let mut s = Sim::new(sc).map_err(|e| e.to_string())?;
     let dt = s.dt_s();
     let trim = s.trim_controls();
-    let n = sched.span_ticks(dt);
+    let n = sched.span_ticks(dt).map_err(|e| e.to_string())?;
     let mut player = sched.player(dt);
     let mut ts = sim::record::header();
     for tick in 0..n {

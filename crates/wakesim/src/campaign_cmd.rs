@@ -3,19 +3,19 @@
 //! bar). Campaign and pilot files are embedded by name (`table5`, `table5-sweep`, `default`) or
 //! read from a path; a campaign's `scenario` and `pilot` paths are relative to the campaign file.
 
-use crate::configs::{self, read_text};
+use crate::configs;
 use crate::flights::EndedBy;
 use crate::flights::{self, SessionKind, Then};
 use crate::fly::{self, Director, FlightSpec, Step, WindowSession};
 use crate::outdir::PendingDir;
 use anyhow::{Context, Result, bail};
+use campaign::FlightRules;
 use campaign::analysis::{self, LoadedDir};
 use campaign::matrix::RunPlan;
 use campaign::questionnaire;
 use campaign::runner::{RunSetup, fly_unmanned_into, scenario_for};
 use campaign::session::{FlySession, RunState};
 use campaign::sweep::{self, Shard, SweepInputs, SweepOptions};
-use campaign::{CampaignConfig, FlightRules, PilotConfig};
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use sim::Scenario;
 use std::io::{BufRead, Write};
@@ -23,12 +23,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-pub const TABLE5_TOML: &str = include_str!("../../../config/campaigns/table5.toml");
-pub const TABLE5_SWEEP_TOML: &str = include_str!("../../../config/campaigns/table5-sweep.toml");
-pub const PILOT_DEFAULT_TOML: &str = include_str!("../../../config/pilot/default.toml");
-
-const CAMPAIGNS: &[(&str, &str)] = &[("table5", TABLE5_TOML), ("table5-sweep", TABLE5_SWEEP_TOML)];
-const PILOTS: &[(&str, &str)] = &[("default", PILOT_DEFAULT_TOML)];
+use loader::CampaignInputs;
 
 #[derive(clap::Subcommand)]
 pub enum CampaignCommand {
@@ -141,83 +136,10 @@ pub struct AnalyzeArgs {
     pub no_history: bool,
 }
 
-/// A campaign's text and where it came from.
-struct Loaded {
-    text: String,
-    origin: String,
-    dir: Option<PathBuf>,
-}
-
-fn load_named(
-    arg: &str,
-    embedded: &[(&str, &str)],
-    what: &str,
-    base: Option<&Path>,
-) -> Result<Loaded> {
-    let path = match base {
-        Some(b) if Path::new(arg).is_relative() => b.join(arg),
-        _ => PathBuf::from(arg),
-    };
-    if path.exists() {
-        return Ok(Loaded {
-            text: read_text(&path)?,
-            origin: path.display().to_string(),
-            dir: path.parent().map(Path::to_path_buf),
-        });
-    }
-    if let Some((name, text)) = embedded.iter().find(|(n, _)| *n == arg) {
-        return Ok(Loaded {
-            text: text.to_string(),
-            origin: format!("embedded config/{what}/{name}.toml"),
-            dir: None,
-        });
-    }
-    let names: Vec<&str> = embedded.iter().map(|(n, _)| *n).collect();
-    bail!(
-        "{what} `{arg}`: no such file ({}), and not an embedded one ({})",
-        path.display(),
-        names.join(", ")
-    )
-}
-
-/// Everything a campaign command needs: the setup and the texts it came from.
-struct CampaignInputs {
-    setup: RunSetup,
-    campaign_text: String,
-    pilot_text: String,
-}
-
+/// A campaign by embedded name or file with its scenario and pilot, as every front end loads it
+/// (`loader::campaign`).
 fn load_campaign(arg: &str) -> Result<CampaignInputs> {
-    let c = load_named(arg, CAMPAIGNS, "campaigns", None)?;
-    let config = CampaignConfig::from_toml(&c.text, &c.origin)?;
-    let scenario = if configs::SCENARIOS
-        .iter()
-        .any(|(n, _)| *n == config.scenario)
-        && c.dir
-            .as_ref()
-            .is_none_or(|d| !d.join(&config.scenario).exists())
-    {
-        configs::load_scenario(Some(Path::new(&config.scenario)))?
-    } else {
-        let p = c
-            .dir
-            .as_deref()
-            .map(|d| d.join(&config.scenario))
-            .unwrap_or_else(|| PathBuf::from(&config.scenario));
-        configs::load_scenario(Some(&p))
-            .with_context(|| format!("scenario `{}` of {}", config.scenario, c.origin))?
-    };
-    let p = load_named(&config.pilot, PILOTS, "pilot", c.dir.as_deref())?;
-    let pilot = PilotConfig::from_toml(&p.text, &p.origin)?;
-    let table4 =
-        toml::from_str(configs::TABLE4_TOML).context("embedded config/turbulence/table4.toml")?;
-    let setup = RunSetup::new(config, scenario, pilot, Some(table4))
-        .with_context(|| format!("campaign {}", c.origin))?;
-    Ok(CampaignInputs {
-        setup,
-        campaign_text: c.text,
-        pilot_text: p.text,
-    })
+    Ok(loader::campaign(arg)?)
 }
 
 pub fn campaign(cmd: CampaignCommand) -> Result<()> {
@@ -231,7 +153,7 @@ fn plan(arg: &str, limit: usize) -> Result<()> {
     let ci = load_campaign(arg)?;
     let s = &ci.setup;
     let n_enc = s.plans.iter().filter(|p| p.encounter.is_some()).count();
-    println!(
+    outln!(
         "campaign `{}`: {} runs ({} with an encounter, {} without), seed {}",
         s.campaign.name,
         s.plans.len(),
@@ -239,9 +161,17 @@ fn plan(arg: &str, limit: usize) -> Result<()> {
         s.plans.len() - n_enc,
         s.campaign.seed
     );
-    println!(
+    outln!(
         "{:>6} {:>8} {:>6} {:>11} {:>9} {:>9} {:>10} {:>4} {:>7}",
-        "index", "vortex", "Gamma0", "psi/theta", "alt ft", "turb", "rules", "rep", "lead s"
+        "index",
+        "vortex",
+        "Gamma0",
+        "psi/theta",
+        "alt ft",
+        "turb",
+        "rules",
+        "rep",
+        "lead s"
     );
     for p in s.plans.iter().take(limit) {
         let (v, g, a) = match p.encounter {
@@ -252,7 +182,7 @@ fn plan(arg: &str, limit: usize) -> Result<()> {
             ),
             None => ("none".into(), "-".into(), "-".into()),
         };
-        println!(
+        outln!(
             "{:>6} {:>8} {:>6} {:>11} {:>9} {:>9} {:>10} {:>4} {:>7.2}",
             p.index,
             v,
@@ -266,7 +196,7 @@ fn plan(arg: &str, limit: usize) -> Result<()> {
         );
     }
     if s.plans.len() > limit {
-        println!("... {} more (--limit)", s.plans.len() - limit);
+        outln!("... {} more (--limit)", s.plans.len() - limit);
     }
     Ok(())
 }
@@ -396,7 +326,7 @@ impl CampaignDirector {
             self.schedule.as_deref(),
             rate_hz,
             Some(scenario.sim.duration_s),
-        );
+        )?;
         Ok(FlightSpec {
             text,
             scenario,
@@ -553,7 +483,7 @@ fn fly(a: FlyArgs) -> Result<()> {
             .map_err(|_| anyhow::anyhow!("the campaign thread panicked"))?;
     }
     if closed {
-        println!("\nThe cockpit window was closed: session stopped. Resume with the same command.");
+        outln!("\nThe cockpit window was closed: session stopped. Resume with the same command.");
     }
     Ok(())
 }
@@ -674,11 +604,14 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
     };
     let jobs = a.jobs.unwrap_or_else(|| {
         std::thread::available_parallelism()
-            .map(|n| n.get())
+            .map(|n| n.get().min(sweep::MAX_JOBS))
             .unwrap_or(1)
     });
-    if jobs == 0 {
-        bail!("--jobs 0: expected at least one worker");
+    if !(1..=sweep::MAX_JOBS).contains(&jobs) {
+        bail!(
+            "--jobs {jobs}: expected 1 to {} workers (one per core is fastest)",
+            sweep::MAX_JOBS
+        );
     }
     let inputs = SweepInputs {
         setup: &ci.setup,
@@ -717,7 +650,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
     let report = sweep::sweep(&inputs, &a.out, &opts, &|done, _| bar.set_position(done))?;
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "sweep `{}` shard {}/{}: {} runs, {} already done, {} flown{}",
         ci.setup.campaign.name,
         shard.index,
@@ -732,12 +665,12 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         }
     );
     if report.complete {
-        println!("complete: {}", a.out.join(sweep::RESULTS_FILE).display());
+        outln!("complete: {}", a.out.join(sweep::RESULTS_FILE).display());
     } else {
-        println!("stopped before the end: continue with --resume");
+        outln!("stopped before the end: continue with --resume");
     }
     if a.bench {
-        println!(
+        outln!(
             "bench: {:.2} s wall, {} jobs, {:.1} runs/s, RSS {} -> {} kB (peak {} kB)",
             wall,
             jobs,
@@ -759,7 +692,7 @@ fn memory_kb(key: &str) -> Option<u64> {
 
 pub fn merge(a: MergeArgs) -> Result<()> {
     let r = sweep::merge(&a.dirs, &a.out, a.parquet)?;
-    println!(
+    outln!(
         "merged {} shard directories: all {} runs present once; wrote {}",
         r.inputs,
         r.runs,
@@ -805,14 +738,12 @@ pub fn analyze(a: AnalyzeArgs) -> Result<()> {
     let rp = a.out.join("report.md");
     std::fs::write(&rp, &report.markdown)
         .with_context(|| format!("cannot write {}", rp.display()))?;
-    println!("{} runs from {} directories.", runs.len(), loaded.len());
-    println!(
-        "Hazard boundaries the data support (max bank against encounter altitude, 200-500 ft):"
-    );
+    outln!("{} runs from {} directories.", runs.len(), loaded.len());
+    outln!("Hazard boundaries the data support (max bank against encounter altitude, 200-500 ft):");
     for b in &report.boundaries {
-        println!("  {}", b.describe());
+        outln!("  {}", b.describe());
     }
-    println!(
+    outln!(
         "wrote {} and {} figures",
         rp.display(),
         report.figures.len()

@@ -7,9 +7,9 @@ use std::time::{Duration, Instant};
 
 pub fn controls(seconds: f64) -> Result<()> {
     let mut joy = JoystickPoller::new();
-    println!("Keyboard (always available):");
+    outln!("Keyboard (always available):");
     for (key, action, desc) in KEYBOARD_TABLE {
-        println!("  {key:18} {action:18} {desc}");
+        outln!("  {key:18} {action:18} {desc}");
     }
     let start = Instant::now();
     let mut last_print = Instant::now() - Duration::from_secs(1);
@@ -20,12 +20,12 @@ pub fn controls(seconds: f64) -> Result<()> {
             last_print = Instant::now();
             let devs = joy.devices();
             if devs.is_empty() {
-                println!(
+                outln!(
                     "no joystick detected (gilrs sees none; see docs/controls.md for devices gilrs ignores)"
                 );
             }
             for d in devs {
-                println!(
+                outln!(
                     "{} [{}] uuid {}",
                     d.name,
                     if d.connected {
@@ -36,13 +36,13 @@ pub fn controls(seconds: f64) -> Result<()> {
                     d.uuid_hex
                 );
                 for (name, code) in &d.named_axes {
-                    println!(
+                    outln!(
                         "  axis   {name:?} code {code} ({})",
                         input::describe_code(*code)
                     );
                 }
                 for (name, code) in &d.named_buttons {
-                    println!(
+                    outln!(
                         "  button {name:?} code {code} ({})",
                         input::describe_code(*code)
                     );
@@ -54,8 +54,8 @@ pub fn controls(seconds: f64) -> Result<()> {
                     .iter()
                     .map(|(c, b)| format!("{c}={}", u8::from(*b)))
                     .collect();
-                println!("  live axes: {}", axes.join(" "));
-                println!("  live buttons: {}", buttons.join(" "));
+                outln!("  live axes: {}", axes.join(" "));
+                outln!("  live buttons: {}", buttons.join(" "));
             }
         }
         if start.elapsed().as_secs_f64() >= seconds {

@@ -112,9 +112,16 @@ pub fn parse_size(s: &str) -> Result<(u32, u32)> {
 }
 
 /// A positive, finite number of seconds, or a clear error naming the option.
+/// A time option (`--duration-s`, `--reset-after-s`): positive and at most the longest run a
+/// scenario may have (`sim.duration_s`'s bound), as `run` holds `--duration-s` to.
 pub fn check_seconds(opt: &str, v: Option<f64>) -> Result<()> {
-    if let Some(d) = v.filter(|d| !(d.is_finite() && *d > 0.0)) {
-        bail!("{opt} {d}: expected a positive number of seconds");
+    if let Some(d) =
+        v.filter(|d| !(d.is_finite() && *d > 0.0 && *d <= sim::scenario::MAX_DURATION_S))
+    {
+        bail!(
+            "{opt} {d}: expected a positive number of seconds, at most {}",
+            sim::scenario::MAX_DURATION_S
+        );
     }
     Ok(())
 }
@@ -122,8 +129,21 @@ pub fn check_seconds(opt: &str, v: Option<f64>) -> Result<()> {
 /// The controls file: `--controls FILE` or the embedded one, checked by building the input.
 pub fn load_controls(path: Option<&Path>) -> Result<CockpitInput> {
     let cfg = match path {
-        Some(p) => ControlsConfig::from_toml_str(&read_text(p)?)
-            .with_context(|| format!("in {}", p.display()))?,
+        Some(p) => {
+            let text = read_text(p)?;
+            ControlsConfig::from_toml_str(&text).map_err(|e| {
+                let field = match &e {
+                    input::ConfigError::Invalid { field, .. } => Some(field.clone()),
+                    _ => None,
+                };
+                anyhow::Error::new(loader::located_field(
+                    &p.display().to_string(),
+                    &text,
+                    field.as_deref(),
+                    e,
+                ))
+            })?
+        }
         None => {
             ControlsConfig::from_toml_str(CONTROLS_TOML).context("embedded config/controls.toml")?
         }
@@ -151,14 +171,14 @@ pub fn flight_limit(
     schedule: Option<&InputSchedule>,
     rate_hz: f64,
     fallback_s: Option<f64>,
-) -> Option<(u64, EndedBy)> {
+) -> Result<Option<(u64, EndedBy)>> {
     let ticks = |s: f64| (s * rate_hz).round() as u64;
-    match (duration_s, schedule, fallback_s) {
+    Ok(match (duration_s, schedule, fallback_s) {
         (Some(d), _, _) => Some((ticks(d), EndedBy::Duration)),
-        (None, Some(s), _) => Some((s.span_ticks(1.0 / rate_hz), EndedBy::InputsEnd)),
+        (None, Some(s), _) => Some((s.span_ticks(1.0 / rate_hz)?, EndedBy::InputsEnd)),
         (None, None, Some(f)) => Some((ticks(f), EndedBy::Duration)),
         (None, None, None) => None,
-    }
+    })
 }
 
 /// The rate of a scenario as the pacer needs it: a whole number of Hz.
@@ -319,7 +339,7 @@ pub fn fly(args: FlyArgs) -> Result<()> {
     }
     let director = PlainDirector {
         text,
-        limit: flight_limit(args.duration_s, schedule.as_deref(), rate_hz, None),
+        limit: flight_limit(args.duration_s, schedule.as_deref(), rate_hz, None)?,
         reset_after_ticks: args.reset_after_s.map(|s| (s * rate_hz).round() as u64),
         scenario: sc,
         record: args.record.clone(),
@@ -548,7 +568,7 @@ impl<D: Director> WindowSession<D> {
             pending.target = r;
         }
         let dir = pending.commit()?;
-        println!("{} ended by {}:", f.label, ended_by.as_str());
+        outln!("{} ended by {}:", f.label, ended_by.as_str());
         print_summary(&summary, &dir);
         Ok(Some(ended_by))
     }
@@ -951,18 +971,22 @@ mod tests {
     fn a_flight_ends_at_its_duration_else_its_inputs_else_the_fallback() {
         let s = InputSchedule::parse("t_s,wheel\n0,0\n2.0,0.1\n", "x.csv").unwrap();
         assert_eq!(
-            flight_limit(Some(3.0), Some(&s), 200.0, Some(240.0)),
+            flight_limit(Some(3.0), Some(&s), 200.0, Some(240.0)).unwrap(),
             Some((600, EndedBy::Duration))
         );
         assert_eq!(
-            flight_limit(None, Some(&s), 200.0, Some(240.0)),
+            flight_limit(None, Some(&s), 200.0, Some(240.0)).unwrap(),
             Some((401, EndedBy::InputsEnd))
         );
         assert_eq!(
-            flight_limit(None, None, 200.0, Some(240.0)),
+            flight_limit(None, None, 200.0, Some(240.0)).unwrap(),
             Some((48_000, EndedBy::Duration))
         );
-        assert_eq!(flight_limit(None, None, 200.0, None), None);
+        assert_eq!(flight_limit(None, None, 200.0, None).unwrap(), None);
+        // `fly --duration-s` has run's bound.
+        assert!(check_seconds("--duration-s", Some(36_000.0)).is_ok());
+        let e = check_seconds("--duration-s", Some(1e300)).unwrap_err();
+        assert!(e.to_string().contains("at most 36000"), "{e}");
     }
 
     fn director(record: &str, reset_after: Option<u64>) -> PlainDirector {

@@ -1,6 +1,33 @@
 //! wakesim: a piloted, real-time flight simulator for wake-vortex encounter research.
 //! This binary is the only place that parses arguments and decides which files to read and write.
 
+/// `println!` for the command line's results: a closed stdout (`wakesim trim --json | head -1`)
+/// ends the process quietly with status 141, as a process killed by SIGPIPE reports it, instead of
+/// a panic. Defined before the modules so that every one of them can use it.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::stdout_line(format_args!($($arg)*))
+    };
+}
+
+/// Write one line to stdout (see `outln!`).
+pub fn stdout_line(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let written = out
+        .write_fmt(args)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush());
+    match written {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
+        Err(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(2)
+        }
+    }
+}
+
 mod campaign_cmd;
 mod configs;
 mod controls_cmd;
@@ -192,8 +219,53 @@ fn keys_help() -> String {
     s
 }
 
+/// Mesa's Vulkan device-select layer (an implicit layer of `mesa-vulkan-drivers`) asks for a
+/// Wayland compositor whenever a Vulkan instance is created, and on a machine without a login
+/// session (CI, ssh, a cab's headless host) libwayland then prints "error: XDG_RUNTIME_DIR is
+/// invalid or not set in the environment." to stderr, twice, on every successful run. The layer
+/// only orders GPUs for a desktop session, which such a machine has not got (wgpu picks the
+/// adapter itself), and `NODEVICE_SELECT=1` turns it off. Setting a variable in our own
+/// environment needs `unsafe` (`set_var`), which the workspace forbids, so the commands that
+/// create a Vulkan instance run themselves once more as a child with it set, and pass on its exit
+/// status. Only then: a desktop session has XDG_RUNTIME_DIR and is not touched.
+fn rerun_without_device_select(cli: &Cli) -> Option<ExitCode> {
+    let graphics = matches!(
+        cli.command,
+        Some(Command::Fly(_) | Command::Render(_) | Command::Campaign(_))
+    );
+    if !graphics
+        || !cfg!(target_os = "linux")
+        || std::env::var_os("XDG_RUNTIME_DIR").is_some()
+        || std::env::var_os("NODEVICE_SELECT").is_some()
+    {
+        return None;
+    }
+    let exe = std::env::current_exe().ok()?;
+    let status = std::process::Command::new(exe)
+        .args(std::env::args_os().skip(1))
+        .env("NODEVICE_SELECT", "1")
+        .status()
+        .ok()?;
+    Some(match status.code() {
+        Some(c) => ExitCode::from(u8::try_from(c).unwrap_or(2)),
+        // Killed by a signal: report it as the shell would (128 + signal).
+        None => {
+            #[cfg(unix)]
+            let code = std::os::unix::process::ExitStatusExt::signal(&status)
+                .map(|s| 128 + s)
+                .unwrap_or(2);
+            #[cfg(not(unix))]
+            let code = 2;
+            ExitCode::from(u8::try_from(code).unwrap_or(2))
+        }
+    })
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(code) = rerun_without_device_select(&cli) {
+        return code;
+    }
     let result = match cli.command {
         None => run::run(run::RunArgs::default()),
         Some(Command::Trim {

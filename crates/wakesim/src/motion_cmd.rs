@@ -15,7 +15,9 @@ use washout::{
 pub fn load_washout(path: Option<&Path>) -> Result<S01Config> {
     match path {
         Some(p) => {
-            S01Config::from_toml_str(&read_text(p)?).with_context(|| format!("in {}", p.display()))
+            let text = read_text(p)?;
+            S01Config::from_toml_str(&text)
+                .map_err(|e| crate::configs::located(&p.display().to_string(), &text, e))
         }
         None => S01Config::from_toml_str(S01_TOML).context("embedded config/washout/s01.toml"),
     }
@@ -23,13 +25,7 @@ pub fn load_washout(path: Option<&Path>) -> Result<S01Config> {
 
 /// Write a file whole or not at all: into a sibling, then renamed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    crate::outdir::write_file_atomic(path, bytes)
 }
 
 const INPUT_COLUMNS: [&str; 10] = [
@@ -45,105 +41,179 @@ const INPUT_COLUMNS: [&str; 10] = [
     "rdot_radps2",
 ];
 
-/// `wakesim washout --input FILE.csv --out FILE.csv [--config FILE]`.
+/// `wakesim washout --input FILE.csv --out FILE.csv [--config FILE]`. Streams: a recording of
+/// any length is read and written a row at a time, and the output appears only when complete.
 pub fn washout_cmd(input: &Path, out: &Path, config: Option<&Path>) -> Result<()> {
+    use std::io::Write;
     let cfg = load_washout(config)?;
-    let text = read_text(input)?;
     let origin = input.display().to_string();
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let (hl, header) = lines
-        .next()
-        .with_context(|| format!("{origin}:1: empty file: expected a header line"))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let mut rows = CsvLines::open(input)?;
+    let Some((hl, names)) = rows.next_record()? else {
+        bail!("{origin}:1: empty file: expected a header line");
+    };
     let idx: Vec<usize> = INPUT_COLUMNS
         .iter()
         .map(|c| {
             names.iter().position(|n| n == c).with_context(|| {
                 format!(
-                    "{origin}:{}: header: column `{c}` missing; expected the columns {}",
-                    hl + 1,
+                    "{origin}:{hl}: header: column `{c}` missing; expected the columns {}",
                     INPUT_COLUMNS.join(", ")
                 )
             })
         })
         .collect::<Result<_>>()?;
-    let mut rows: Vec<(usize, [f64; 10])> = Vec::new();
-    for (i, l) in lines {
-        let f: Vec<&str> = l.split(',').collect();
+    let parse_row = |line: usize, f: &[String]| -> Result<[f64; 10]> {
         if f.len() != names.len() {
             bail!(
-                "{origin}:{}: row: {} fields where the header has {}; expected one value per column (a truncated or damaged line)",
-                i + 1,
+                "{origin}:{line}: row: {} fields where the header has {}; expected one value per column (a truncated or damaged line)",
                 f.len(),
                 names.len()
             );
         }
         let mut v = [0.0; 10];
         for (k, &j) in idx.iter().enumerate() {
-            v[k] = f[j].trim().parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{origin}:{}: {}: `{}` is not a number; expected a number",
-                    i + 1,
-                    INPUT_COLUMNS[k],
-                    f[j].trim()
-                )
-            })?;
+            v[k] = f[j]
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .with_context(|| {
+                    format!(
+                        "{origin}:{line}: {}: `{}` is not a number; expected a finite number",
+                        INPUT_COLUMNS[k], f[j]
+                    )
+                })?;
         }
-        rows.push((i + 1, v));
+        Ok(v)
+    };
+    let mut staged = crate::outdir::StagedFile::create(out)?;
+    let io = |e: std::io::Error| anyhow::anyhow!("cannot write {}: {e}", out.display());
+    writeln!(staged.writer(), "{}", washout::motion_csv_header()).map_err(io)?;
+    let mut first: Option<(usize, [f64; 10])> = None;
+    let mut prev_t = 0.0;
+    let mut dt = 0.0;
+    let mut w: Option<Washout> = None;
+    let mut tick: u64 = 0;
+    while let Some((line, f)) = rows.next_record()? {
+        let v = parse_row(line, &f)?;
+        if w.is_some() {
+            let d = v[0] - prev_t;
+            if (d - dt).abs() > 1e-6 * dt.max(1e-3) {
+                bail!(
+                    "{origin}:{line}: t_s: interval {d} s differs from the first, {dt} s; expected a fixed sample interval"
+                );
+            }
+        } else if let Some((_, v0)) = first {
+            dt = v[0] - v0[0];
+            if !(dt.is_finite() && dt > 0.0) {
+                bail!(
+                    "{origin}:{line}: t_s: the first interval is {dt} s; expected increasing times"
+                );
+            }
+            let mut wo = Washout::new(&cfg, dt)
+                .with_context(|| format!("washout at the file's {:.1} Hz", 1.0 / dt))?;
+            let o = wo.step(0, &motion_input(0, &v0), None, MotionCommand::Engage);
+            writeln!(staged.writer(), "{}", washout::format_motion_row(&o)).map_err(io)?;
+            tick = 1;
+            w = Some(wo);
+        } else {
+            first = Some((line, v));
+            prev_t = v[0];
+            continue;
+        }
+        let Some(wash) = w.as_mut() else {
+            continue;
+        };
+        let o = wash.step(tick, &motion_input(tick, &v), None, MotionCommand::None);
+        writeln!(staged.writer(), "{}", washout::format_motion_row(&o)).map_err(io)?;
+        prev_t = v[0];
+        tick += 1;
     }
-    if rows.len() < 2 {
+    if w.is_none() {
         bail!("{origin}: fewer than two rows: expected a time series with a fixed sample interval");
     }
-    let dt = rows[1].1[0] - rows[0].1[0];
-    if !(dt.is_finite() && dt > 0.0) {
-        bail!(
-            "{origin}:{}: t_s: the first interval is {dt} s; expected increasing times",
-            rows[1].0
-        );
-    }
-    for w in rows.windows(2) {
-        let d = w[1].1[0] - w[0].1[0];
-        if (d - dt).abs() > 1e-6 * dt.max(1e-3) {
-            bail!(
-                "{origin}:{}: t_s: interval {d} s differs from the first, {dt} s; expected a fixed sample interval",
-                w[1].0
-            );
-        }
-    }
-    let mut w = Washout::new(&cfg, dt)
-        .with_context(|| format!("washout at the file's {:.1} Hz", 1.0 / dt))?;
-    let mut s = washout::motion_csv_header();
-    s.push('\n');
-    for (tick, (_, v)) in rows.iter().enumerate() {
-        let input = MotionInput {
-            sim_tick: tick as u64,
-            specific_force_mps2: [v[1], v[2], v[3]],
-            body_rate_radps: [v[4], v[5], v[6]],
-            body_accel_radps2: [v[7], v[8], v[9]],
-            crashed: false,
-            diverged: false,
-        };
-        let cmd = if tick == 0 {
-            MotionCommand::Engage
-        } else {
-            MotionCommand::None
-        };
-        let o = w.step(tick as u64, &input, None, cmd);
-        s.push_str(&washout::format_motion_row(&o));
-        s.push('\n');
-    }
-    write_atomic(out, s.as_bytes())?;
-    println!(
+    staged.commit()?;
+    outln!(
         "washed out {} samples at {:.1} Hz from {} into {}",
-        rows.len(),
+        tick,
         1.0 / dt,
         input.display(),
         out.display()
     );
     Ok(())
+}
+
+fn motion_input(tick: u64, v: &[f64; 10]) -> MotionInput {
+    MotionInput {
+        sim_tick: tick,
+        specific_force_mps2: [v[1], v[2], v[3]],
+        body_rate_radps: [v[4], v[5], v[6]],
+        body_accel_radps2: [v[7], v[8], v[9]],
+        crashed: false,
+        diverged: false,
+    }
+}
+
+/// The records of a CSV file read a line at a time, as spreadsheets and R write them (a UTF-8
+/// byte-order mark, CRLF, quoted fields), with comment (`#`) and blank lines skipped and each
+/// record's physical line number kept for errors.
+struct CsvLines {
+    origin: String,
+    reader: Box<dyn std::io::BufRead>,
+    line: usize,
+    buf: String,
+}
+
+impl CsvLines {
+    fn open(path: &Path) -> Result<CsvLines> {
+        let f = crate::configs::open_text(path)?;
+        Ok(CsvLines {
+            origin: path.display().to_string(),
+            reader: Box::new(std::io::BufReader::new(f)),
+            line: 0,
+            buf: String::new(),
+        })
+    }
+
+    /// The next record's line number and trimmed fields; None at the end of the file.
+    fn next_record(&mut self) -> Result<Option<(usize, Vec<String>)>> {
+        loop {
+            self.buf.clear();
+            let n = self.reader.read_line(&mut self.buf).with_context(|| {
+                format!(
+                    "{}:{}: cannot read as UTF-8 text",
+                    self.origin,
+                    self.line + 1
+                )
+            })?;
+            if n == 0 {
+                return Ok(None);
+            }
+            self.line += 1;
+            let mut l = self.buf.trim_end_matches(['\n', '\r']);
+            if self.line == 1 {
+                l = l.strip_prefix('\u{feff}').unwrap_or(l);
+            }
+            if l.trim().is_empty() || l.starts_with('#') {
+                continue;
+            }
+            let mut r = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(l.as_bytes());
+            let rec = match r.records().next() {
+                Some(Ok(rec)) => rec,
+                Some(Err(e)) => bail!(
+                    "{}:{}: row: not readable as CSV ({e}); expected comma-separated values",
+                    self.origin,
+                    self.line
+                ),
+                None => continue,
+            };
+            return Ok(Some((
+                self.line,
+                rec.iter().map(|f| f.trim().to_string()).collect(),
+            )));
+        }
+    }
 }
 
 /// `wakesim safe`: the seed's SAFE evaluation, CSV and Bode plots.
@@ -153,14 +223,18 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
         bail!("--rate-hz {rate_hz}: expected 20 to 10000 Hz");
     }
     let report = washout::evaluate(&cfg, &SafeSpec::seed_like(1.0 / rate_hz))?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    // Written whole into a hidden sibling and renamed at the end: a failure leaves no half
+    // evaluation, and an earlier `safe` output in the same place is replaced.
+    let pending = crate::outdir::PendingDir::create_replacing(out, |n| {
+        n == "safe.csv" || (n.starts_with("bode_") && n.ends_with(".png"))
+    })?;
     let mut csv = String::from(washout::SafeReport::CSV_HEADER);
     csv.push('\n');
     for r in &report.rows {
         csv.push_str(&washout::SafeReport::csv_row(r));
         csv.push('\n');
     }
-    write_atomic(&out.join("safe.csv"), csv.as_bytes())?;
+    write_atomic(&pending.path("safe.csv"), csv.as_bytes())?;
     let variants = [
         SafeVariant::Washout,
         SafeVariant::WashoutFeedForward,
@@ -168,10 +242,15 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
         SafeVariant::WashoutPlatformFeedForward,
         SafeVariant::Platform,
     ];
-    println!("SAFE at {rate_hz} Hz: gain and phase at 1 rad/s (nearest drive frequency)");
-    println!(
+    outln!("SAFE at {rate_hz} Hz: gain and phase at 1 rad/s (nearest drive frequency)");
+    outln!(
         "  {:6} {:22} {:>10} {:>10} {:>12} {:>12}",
-        "axis", "variant", "gain dB", "phase deg", "analytic dB", "analytic deg"
+        "axis",
+        "variant",
+        "gain dB",
+        "phase deg",
+        "analytic dB",
+        "analytic deg"
     );
     for ch in SafeChannel::ALL {
         let mut series = Vec::new();
@@ -185,7 +264,7 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
                     .abs()
                     .total_cmp(&(b.freq_radps.ln()).abs())
             }) {
-                println!(
+                outln!(
                     "  {:6} {:22} {:>10.3} {:>10.2} {:>12.3} {:>12.2}",
                     ch.name(),
                     v.name(),
@@ -225,9 +304,10 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
             .render()
             .map_err(|e| anyhow::anyhow!("Bode plot of {}: {e}", ch.name()))?
             .png;
-        write_atomic(&out.join(format!("bode_{}.png", ch.name())), &png)?;
+        write_atomic(&pending.path(&format!("bode_{}.png", ch.name())), &png)?;
     }
-    println!("wrote {}/safe.csv and bode_<axis>.png", out.display());
+    pending.commit()?;
+    outln!("wrote {}/safe.csv and bode_<axis>.png", out.display());
     Ok(())
 }
 
@@ -404,7 +484,8 @@ pub fn load_hexapod_config(p: &Path) -> Result<washout::HexapodConfig> {
     } else {
         read_text(p)?
     };
-    washout::HexapodConfig::from_toml_str(&text).with_context(|| format!("in {}", p.display()))
+    washout::HexapodConfig::from_toml_str(&text)
+        .map_err(|e| crate::configs::located(&p.display().to_string(), &text, e))
 }
 
 /// The receiver's envelope and stream rules: Table I from the washout config (the embedded
@@ -438,7 +519,7 @@ pub fn listen(
     let socket =
         UdpSocket::bind((bind, port)).with_context(|| format!("cannot listen on {bind}:{port}"))?;
     socket.set_read_timeout(Some(std::time::Duration::from_millis(50)))?;
-    println!(
+    outln!(
         "listening on {bind}:{port} for wakesim motion packets (v{} and v{})",
         washout::packet::VERSION_1,
         washout::packet::VERSION
@@ -454,7 +535,7 @@ pub fn listen(
         }
         let expired = rx.expired(now);
         if expired && !parked && !quiet {
-            println!("watchdog: no valid packet for the watchdog time: park");
+            outln!("watchdog: no valid packet for the watchdog time: park");
         }
         parked = expired;
         match socket.recv_from(&mut buf) {
@@ -473,7 +554,7 @@ pub fn listen(
                             .leg_lengths_m
                             .map(|l| format!("  legs {:.4?} m", l))
                             .unwrap_or_default();
-                        println!(
+                        outln!(
                             "stream {:08x} seq {:>8} tick {:>8} t {:>9.3} s  x {:+.3} y {:+.3} z {:+.3} m  roll {:+.4} pitch {:+.4} yaw {:+.4} rad  mode {:?} limits {:#06x}{}{legs}",
                             p.stream_id,
                             p.sequence,
@@ -494,7 +575,7 @@ pub fn listen(
                             }
                         );
                     }
-                    other => println!("not applied: {other:?}"),
+                    other => outln!("not applied: {other:?}"),
                 }
             }
             Err(e)
@@ -505,7 +586,7 @@ pub fn listen(
             Err(e) => return Err(e).context("receiving"),
         }
     }
-    println!(
+    outln!(
         "received {datagrams} datagrams: applied {}, streams {}, lost {}, late {}, duplicates {}, held (jump or other stream) {}, bad frames {}, outside the envelope {}",
         rx.applied(),
         rx.streams(),

@@ -102,7 +102,7 @@ pub fn plot_run(
     };
     let png = fig.render().context("plot")?.png;
     write_atomic(out, &png)?;
-    println!("wrote {}", out.display());
+    outln!("wrote {}", out.display());
     Ok(())
 }
 

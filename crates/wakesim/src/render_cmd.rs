@@ -119,7 +119,9 @@ pub fn render(args: RenderArgs) -> Result<()> {
         crate::configs::flight_director()?,
     );
     let cfg = RenderConfig::default().with_size(w, h);
-    let mut renderer = HeadlessRenderer::new(&cfg)?;
+    let mut renderer = HeadlessRenderer::new(&cfg).context(
+        "cannot start the cockpit renderer (`wakesim run`, `plot` and `wake-map` need no graphics driver)",
+    )?;
     let status = |t: f64| format!("replay of {} at {t:.2} s", args.run_dir.display());
     match (args.every_s, args.at_s) {
         (Some(every), _) => {
@@ -142,7 +144,7 @@ pub fn render(args: RenderArgs) -> Result<()> {
                 write_atomic(&dir.join(format!("frame_{k:05}.png")), &png)?;
                 k += 1;
             }
-            println!("wrote {k} frames to {}", dir.display());
+            outln!("wrote {k} frames to {}", dir.display());
         }
         (None, Some(at)) => {
             let out = args.out.context("--at-s needs --out FILE.png")?;
@@ -150,7 +152,7 @@ pub fn render(args: RenderArgs) -> Result<()> {
             let state = view.state(&cols.tick(&ts.rows[i]), status(ts.rows[i][0]));
             let png = renderer.render_rgba(&state)?.to_png()?;
             write_atomic(&out, &png)?;
-            println!(
+            outln!(
                 "wrote {} (t = {:.3} s, {}x{}, {})",
                 out.display(),
                 ts.rows[i][0],

@@ -77,51 +77,59 @@ pub fn trim_cmd(scenario: Option<&Path>, json: bool, modes: bool) -> Result<()> 
         if let Some(l) = &lin {
             v["modes"] = serde_json::to_value(&l.modes)?;
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     let s = &sim.scenario;
-    println!("Trim of scenario `{}` ({}):", s.name, s.description);
-    println!(
+    outln!("Trim of scenario `{}` ({}):", s.name, s.description);
+    outln!(
         "  airspeed        {:8.2} KIAS  ({:.2} m/s true)",
-        t.ias_kt, t.tas_mps
+        t.ias_kt,
+        t.tas_mps
     );
     // The trim's own path angle (a free-flight scenario's gamma_deg may differ from the glideslope).
-    println!(
+    outln!(
         "  flight path     {:8.3} deg  (climb positive; runway glideslope {:.2} deg)",
         t.gamma_rad.to_degrees(),
         s.runway.glideslope_deg
     );
-    println!("  angle of attack {:8.3} deg", t.alpha_rad.to_degrees());
-    println!("  pitch attitude  {:8.3} deg", t.theta_rad.to_degrees());
-    println!(
+    outln!("  angle of attack {:8.3} deg", t.alpha_rad.to_degrees());
+    outln!("  pitch attitude  {:8.3} deg", t.theta_rad.to_degrees());
+    outln!(
         "  stabilizer      {:8.3} deg",
         t.stabilizer_rad.to_degrees()
     );
-    println!("  elevator        {:8.3} deg", t.elevator_rad.to_degrees());
-    println!(
+    outln!("  elevator        {:8.3} deg", t.elevator_rad.to_degrees());
+    outln!(
         "  throttle        {:8.4}      ({:.1} % rpm)",
-        t.throttle, t.rpm_pct
+        t.throttle,
+        t.rpm_pct
     );
-    println!(
+    outln!(
         "  thrust          {:8.1} N    ({:.0} lbf total)",
         t.thrust_total_n,
         t.thrust_total_n / 4.448_221_615_260_5
     );
-    println!("  lift coeff.     {:8.4}", t.cl);
-    println!(
+    outln!("  lift coeff.     {:8.4}", t.cl);
+    outln!(
         "  residual        {:8.1e} (largest body acceleration, m/s^2 or rad/s^2; {} Newton steps)",
-        t.residual, t.iterations
+        t.residual,
+        t.iterations
     );
     if let Some(l) = lin {
-        println!("\nLinear modes about this trim:");
-        println!(
+        outln!("\nLinear modes about this trim:");
+        outln!(
             "  {:24} {:>22} {:>9} {:>7} {:>9} {:>9}",
-            "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s"
+            "mode",
+            "eigenvalue (1/s)",
+            "wn rad/s",
+            "zeta",
+            "period s",
+            "tau s"
         );
         for m in &l.modes {
             let f = |x: Option<f64>| x.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
-            println!(
+            outln!(
                 "  {:24} {:>10.4} {:>+10.4}i {:>9} {:>7} {:>9} {:>9}",
                 m.name,
                 m.eigenvalue.re,
@@ -165,7 +173,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let dt = 1.0 / sc.sim.rate_hz;
     let ticks = match (&schedule, args.duration_s) {
         (_, Some(d)) => (d / dt).round() as u64,
-        (Some(s), None) if s.time_base == sim::inputs::TimeBase::Tick => s.span_ticks(dt),
+        (Some(s), None) if s.time_base == sim::inputs::TimeBase::Tick => s.span_ticks(dt)?,
         _ => (sc.sim.duration_s / dt).round() as u64,
     };
     let out = args.out.unwrap_or_else(|| default_run_dir("run"));
@@ -204,8 +212,7 @@ pub fn replay(
             sc_path.display()
         );
     }
-    sc.validate()
-        .with_context(|| format!("in {}", sc_path.display()))?;
+    loader::validated(&sc_path.display().to_string(), &sc_text, &sc)?;
     let schedule = InputSchedule::parse(&in_text, &in_path.display().to_string())?;
     if schedule.time_base != sim::inputs::TimeBase::Tick {
         bail!(
@@ -213,7 +220,7 @@ pub fn replay(
             in_path.display()
         );
     }
-    let ticks = schedule.span_ticks(1.0 / sc.sim.rate_hz);
+    let ticks = schedule.span_ticks(1.0 / sc.sim.rate_hz)?;
     let summary = execute(
         sc,
         Some(&schedule),
@@ -266,26 +273,39 @@ fn verify_recording(dir: &Path, files: &[(&Path, &str)]) -> Result<()> {
 
 pub fn print_summary<O>(s: &Summary<O>, out: &Path) {
     let e = &s.extremes;
-    println!(
+    outln!(
         "scenario `{}`: {} ticks, {:.2} s at {} Hz, seed {}",
-        s.scenario, s.ticks, s.duration_s, s.rate_hz, s.seed
+        s.scenario,
+        s.ticks,
+        s.duration_s,
+        s.rate_hz,
+        s.seed
     );
-    println!("  outcome: {}", s.outcome);
+    outln!("  outcome: {}", s.outcome);
     if let Some(t) = &s.touchdown {
-        println!(
+        outln!(
             "  touchdown at {:.2} s: sink {:.2} m/s, {:.0} m past the threshold, bank {:.1} deg",
-            t.t_s, t.sink_rate_mps, t.north_m, t.bank_deg
+            t.t_s,
+            t.sink_rate_mps,
+            t.north_m,
+            t.bank_deg
         );
     }
-    println!(
+    outln!(
         "  max |bank| {:.2} deg, max |roll rate| {:.2} deg/s, nz {:.3}..{:.3} g, height {:.1}..{:.1} m",
-        e.max_abs_bank_deg, e.max_abs_roll_rate_dps, e.min_nz_g, e.max_nz_g, e.min_h_m, e.max_h_m
+        e.max_abs_bank_deg,
+        e.max_abs_roll_rate_dps,
+        e.min_nz_g,
+        e.max_nz_g,
+        e.min_h_m,
+        e.max_h_m
     );
-    println!(
+    outln!(
         "  max |glideslope| {:.3} dots, max |localizer| {:.3} dots",
-        e.max_abs_gs_dev_dots, e.max_abs_loc_dev_dots
+        e.max_abs_gs_dev_dots,
+        e.max_abs_loc_dev_dots
     );
-    println!("  wrote {}", out.display());
+    outln!("  wrote {}", out.display());
 }
 
 /// The resolved scenario text and the scenario read back from it: runs always fly the parsed

@@ -60,16 +60,20 @@ the measured value; `wakesim validate` exits with status 1 when any row fails.",
         .context("cannot write validation.json")?;
     let dir = pending.commit()?;
     let failed: Vec<&validate::Check> = checks.iter().filter(|c| !c.passed()).collect();
-    println!(
+    outln!(
         "{} of {} checks pass; report: {}",
         checks.len() - failed.len(),
         checks.len(),
         dir.join("validation.md").display()
     );
     for c in &failed {
-        println!(
+        outln!(
             "FAIL {}: {} (measured {}, reference {}, tolerance {})",
-            c.id, c.title, c.measured, c.reference, c.tolerance
+            c.id,
+            c.title,
+            c.measured,
+            c.reference,
+            c.tolerance
         );
     }
     Ok(failed.is_empty())

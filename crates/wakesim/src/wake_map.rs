@@ -48,7 +48,7 @@ pub fn wake_map(a: WakeMapArgs) -> Result<()> {
     };
     let png = hm.render().context("heat map")?.png;
     write_atomic(&a.out.join("wake_map.png"), &png)?;
-    println!(
+    outln!(
         "{n} x {n} wake map in {:.3} s: wrote {}/wake_map.csv and wake_map.png",
         elapsed.as_secs_f64(),
         a.out.display(),

@@ -95,7 +95,9 @@ impl<S: Session> ApplicationHandler for App<'_, S> {
             Err(e) => {
                 self.fail(
                     event_loop,
-                    anyhow::Error::new(e).context("cannot start the cockpit renderer"),
+                    anyhow::Error::new(e).context(
+                        "cannot start the cockpit renderer (`wakesim run` flies headless, with no graphics driver)",
+                    ),
                 );
                 return;
             }
