@@ -429,16 +429,17 @@ fn run_length_is_bounded_whatever_the_inputs_file_or_flags_ask() {
 fn a_closed_stdout_ends_quietly_without_a_panic() {
     use std::process::{Command, Stdio};
     let d = tmp();
-    let mut child = Command::new(wakesim_bin())
+    // A pipe whose reader is gone before the command starts (as after `| head -0`), so the
+    // first line written meets a closed pipe, however fast the command is.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(wakesim_bin())
         .args(["trim", "--json", "--modes"])
         .current_dir(d.path())
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    // The reader goes away before the first line is written (as `| head -0` does).
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
     let err = stderr(&o);
     assert!(
         !err.contains("panicked") && !err.contains("Broken pipe"),

@@ -52,7 +52,7 @@ pub enum LoadError {
         names: String,
     },
     /// TOML that does not parse into the expected shape; the TOML error gives line and column.
-    #[error("{origin}: {source}")]
+    #[error("{origin}")]
     Toml {
         origin: String,
         source: toml::de::Error,
@@ -77,6 +77,9 @@ pub enum LoadError {
     /// A campaign's own error (it names its file, and a bad value's line).
     #[error(transparent)]
     Campaign(#[from] CampaignError),
+    /// A scenario that does not parse (the message names the file, line and column).
+    #[error(transparent)]
+    Scenario(sim::ScenarioError),
 }
 
 impl LoadError {
@@ -92,8 +95,8 @@ impl LoadError {
     pub fn full_message(&self) -> String {
         let mut s = self.to_string();
         let mut cur: Option<&(dyn StdError + 'static)> = self.source();
-        // `Toml` and `Campaign` print their source themselves.
-        if matches!(self, LoadError::Campaign(_)) {
+        // `Campaign` and `Scenario` print their source themselves.
+        if matches!(self, LoadError::Campaign(_) | LoadError::Scenario(_)) {
             cur = None;
         }
         while let Some(e) = cur {
@@ -401,11 +404,7 @@ pub fn scenario_text(l: &Loaded) -> Result<Scenario> {
     check_magnitudes(text, origin)?;
     let mut sc = Scenario::from_toml(text, origin).map_err(|e| match e {
         // The parse error already names the file, line and column.
-        sim::ScenarioError::Parse(_) => LoadError::Invalid {
-            origin: origin.to_string(),
-            line: None,
-            source: Box::new(e),
-        },
+        sim::ScenarioError::Parse(_) => LoadError::Scenario(e),
         e => located(origin, text, e),
     })?;
     if sc.aircraft_data.is_none() {

@@ -100,18 +100,21 @@ impl PySim {
 
     /// Step `n` ticks under the current controls (stops after a crash); returns the ticks stepped.
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, n: u64) -> PyResult<u64> {
-        self.inner.step(n).map_err(to_py)
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
+        // Many ticks without the GIL: other Python threads run while this one steps.
+        let inner = &mut self.inner;
+        py.detach(|| inner.step(n)).map_err(to_py)
     }
 
     /// Step to the end of the scenario's duration (as `wakesim run` without `--duration-s`);
     /// returns the ticks stepped.
-    fn run(&mut self) -> PyResult<u64> {
+    fn run(&mut self, py: Python<'_>) -> PyResult<u64> {
         let left = self
             .inner
             .duration_ticks()
             .saturating_sub(self.inner.sim.aircraft.tick);
-        self.inner.step(left).map_err(to_py)
+        let inner = &mut self.inner;
+        py.detach(|| inner.step(left)).map_err(to_py)
     }
 
     /// Write this run to the directory `out` with `wakesim run`'s writer (before the first tick).
@@ -254,7 +257,11 @@ fn sweep<'py>(
         wait,
         parquet,
     };
-    let r = crate::run_sweep(campaign, &out, &args).map_err(to_py)?;
+    // The GIL is released while the workers fly: other Python threads (a progress display, a
+    // second sweep) run meanwhile; the sweep touches no Python object.
+    let r = py
+        .detach(|| crate::run_sweep(campaign, &out, &args))
+        .map_err(to_py)?;
     let d = PyDict::new(py);
     d.set_item("shard_runs", r.shard_runs)?;
     d.set_item("already_done", r.already_done)?;

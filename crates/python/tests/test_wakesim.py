@@ -159,6 +159,39 @@ def test_sweep_results_equal_wakesim_sweep(tmp_path, wakesim_bin):
     assert all(i % 120 == 0 for i in cols["index"])
 
 
+def test_a_sweep_and_a_run_let_other_python_threads_run():
+    """The GIL is released while Rust flies: a Python thread counting meanwhile makes progress
+    (with the GIL held it could not run at all until the call returned)."""
+    import tempfile
+    import threading
+    import time
+
+    count = 0
+    stop = threading.Event()
+
+    def counter():
+        nonlocal count
+        while not stop.is_set():
+            count += 1
+
+    t = threading.Thread(target=counter)
+    t.start()
+    try:
+        with tempfile.TemporaryDirectory() as d:
+            before, t0 = count, time.perf_counter()
+            wakesim.sweep("table5", out=d + "/s", jobs=1, shard="0/120")
+            during_sweep, sweep_s = count - before, time.perf_counter() - t0
+        sim = wakesim.Sim("approach", duration_s=20.0)
+        before = count
+        sim.run()
+        during_run = count - before
+    finally:
+        stop.set()
+        t.join()
+    assert during_sweep > 10_000, (during_sweep, sweep_s)
+    assert during_run > 10_000, during_run
+
+
 def test_parquet_files_read_in_pandas_and_pyarrow_equal_the_csv_files(tmp_path, wakesim_bin):
     """`--parquet` output as a data tool sees it: pandas (pyarrow) reads the same numbers as the
     CSV files, empty cells as nulls, and every column's unit is in the schema."""
