@@ -6,11 +6,13 @@ mod configs;
 mod controls_cmd;
 mod flights;
 mod fly;
+mod live_sound;
 mod motion_cmd;
 mod outdir;
 mod plot_cmd;
 mod render_cmd;
 mod run;
+mod sound_cmd;
 mod validate_cmd;
 mod view;
 mod wake_map;
@@ -61,6 +63,10 @@ enum Command {
     Fly(fly::FlyArgs),
     /// Render the cockpit of a recorded run at a moment (or every S seconds) to PNG, headless.
     Render(render_cmd::RenderArgs),
+    /// Write the cockpit sound of a recorded run (engines, airflow, stick shaker, gear, flaps)
+    /// as a 16-bit stereo WAV file.
+    #[command(long_about = sound_cmd::LONG_ABOUT, after_help = sound_cmd::AFTER_HELP)]
+    Sound(sound_cmd::SoundArgs),
     /// List joysticks and show live axis and button values, to write config/controls.toml.
     Controls {
         /// How long to show live values, s.
@@ -257,6 +263,7 @@ fn main() -> ExitCode {
         }
         Some(Command::Fly(args)) => fly::fly(args),
         Some(Command::Render(args)) => render_cmd::render(args),
+        Some(Command::Sound(args)) => sound_cmd::sound(args),
         Some(Command::Controls { seconds }) => controls_cmd::controls(seconds),
         Some(Command::Campaign(cmd)) => campaign_cmd::campaign(cmd),
         Some(Command::Sweep(args)) => campaign_cmd::sweep(args),
