@@ -76,6 +76,8 @@ pub struct FlyArgs {
     /// Cockpit: stream motion-platform packets to HOST:PORT (UDP, send only).
     #[arg(long, conflicts_with = "pilot_model")]
     pub motion_udp: Option<String>,
+    #[command(flatten)]
+    pub sound: crate::live_sound::SoundOptions,
 }
 
 #[derive(clap::Args)]
@@ -498,6 +500,7 @@ fn fly(a: FlyArgs) -> Result<()> {
         &ci.pilot_text,
         &a.pilot,
     )?;
+    let live_sound = crate::live_sound::for_session(&a.sound, &ci.setup.base.aircraft)?;
     let (tx, rx) = unbounded::<ToCockpit>();
     let (pilot, out) = (a.pilot.clone(), a.out.clone());
     // The terminal (prompts, questionnaire) on its own thread: the window's event loop must
@@ -531,6 +534,7 @@ fn fly(a: FlyArgs) -> Result<()> {
         parquet: false,
         smoke: false,
         flight_director: configs::flight_director()?,
+        sound: live_sound.as_ref().map(|s| s.sender()),
     };
     let mut session = WindowSession::new(shared, director, input)?;
     let ui = crate::window::run_window(size, &mut session);
@@ -539,6 +543,9 @@ fn fly(a: FlyArgs) -> Result<()> {
     // Dropping the session drops the director: a campaign thread waiting for a run learns
     // that the window has gone.
     drop(session);
+    if let Some(s) = live_sound {
+        s.report();
+    }
     ui?;
     rest?;
     // After a run ended by quitting or closing the window, the campaign thread stops at once;

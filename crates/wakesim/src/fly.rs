@@ -20,7 +20,10 @@
 //!   blocks) and ticks to the recorder;
 //! - recorder thread (one per flight): only writes files: the run directory as it goes
 //!   (`rundir::RunWriter`, in a hidden sibling renamed into place when complete), flushed
-//!   every second.
+//!   every second;
+//! - audio thread (cpal's, one per session, when there is an audio device): synthesizes the
+//!   cockpit sound from the ticks the sim thread offers it (`try_send` on a bounded channel:
+//!   the sim thread never waits for audio; `live_sound.rs`).
 
 use crate::configs::{load_scenario, read_text};
 use crate::flights::{EndedBy, SessionKind, Then, first_free, occupied, record_dir, then};
@@ -91,6 +94,8 @@ pub struct FlyArgs {
     /// Also record timeseries.parquet and motion.parquet (units in the schema).
     #[arg(long)]
     pub parquet: bool,
+    #[command(flatten)]
+    pub sound: crate::live_sound::SoundOptions,
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
@@ -231,6 +236,8 @@ pub struct Shared {
     pub parquet: bool,
     pub smoke: bool,
     pub flight_director: cockpit::FlightDirectorConfig,
+    /// Where each tick's sound input goes (None: no sound).
+    pub sound: Option<crate::live_sound::SoundTx>,
 }
 
 /// Plain `wakesim fly`: the scenario, flown again after each reset or next run.
@@ -317,6 +324,7 @@ pub fn fly(args: FlyArgs) -> Result<()> {
             d.display()
         );
     }
+    let live_sound = crate::live_sound::for_session(&args.sound, &sc.aircraft)?;
     let director = PlainDirector {
         text,
         limit: flight_limit(args.duration_s, schedule.as_deref(), rate_hz, None),
@@ -334,10 +342,15 @@ pub fn fly(args: FlyArgs) -> Result<()> {
         parquet: args.parquet,
         smoke: args.smoke,
         flight_director: crate::configs::flight_director()?,
+        sound: live_sound.as_ref().map(|s| s.sender()),
     };
     let mut session = WindowSession::new(shared, director, input)?;
     let ui = crate::window::run_window(size, &mut session);
     let rest = session.finish();
+    // The sound stops with the session (its stream is dropped here, after the last flight).
+    if let Some(s) = live_sound {
+        s.report();
+    }
     ui?;
     rest
 }
@@ -485,6 +498,7 @@ impl<D: Director> WindowSession<D> {
             limit: spec.limit,
             reset_at_tick: spec.reset_at_tick,
             motion,
+            sound: self.shared.sound.clone(),
             flown_by: spec.flown_by,
             extra: spec.extra,
             metrics: spec.metrics,
@@ -789,6 +803,8 @@ struct SimPlan {
     reset_at_tick: Option<u64>,
     /// Where each tick's motion command goes (`--motion-udp`).
     motion: Option<MotionSender>,
+    /// Where each tick's sound input goes (never blocks).
+    sound: Option<crate::live_sound::SoundTx>,
     flown_by: Option<String>,
     extra: Map<String, Value>,
     metrics: bool,
@@ -871,6 +887,9 @@ fn sim_thread(
             // writes files, and a slow disk never delays the platform.
             if let (Some(m), Some(sink)) = (&sample.motion, plan.motion.as_mut()) {
                 sim::MotionSink::send(sink, m);
+            }
+            if let Some(tx) = &plan.sound {
+                tx.offer(crate::sound_cmd::input_of(&sample));
             }
             if rec_tx
                 .send(RecMsg::Tick(tick, c, Box::new(sample)))
