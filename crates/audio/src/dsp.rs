@@ -38,7 +38,7 @@ impl Smoother {
         }
     }
 
-    pub fn next(&mut self) -> f64 {
+    pub fn step(&mut self) -> f64 {
         self.value += (self.target - self.value) * self.k;
         self.value
     }
@@ -63,7 +63,7 @@ impl Envelope {
         }
     }
 
-    pub fn next(&mut self) -> f64 {
+    pub fn step(&mut self) -> f64 {
         let (target, k) = if self.on {
             (1.0, self.attack)
         } else {
@@ -80,6 +80,11 @@ impl Envelope {
 pub struct Phase(f64);
 
 impl Phase {
+    /// Starting at `cycles` (taken modulo 1).
+    pub fn at(cycles: f64) -> Phase {
+        Phase(cycles - cycles.floor())
+    }
+
     /// Advance by `f_hz` for one sample and return the sine of the new phase.
     pub fn sine(&mut self, f_hz: f64, sample_rate_hz: f64) -> f64 {
         self.0 += f_hz / sample_rate_hz;
@@ -146,7 +151,7 @@ impl Noise {
         }
     }
 
-    pub fn next(&mut self) -> f64 {
+    pub fn sample(&mut self) -> f64 {
         const TWO_POW_NEG_53: f64 = 1.0 / 9_007_199_254_740_992.0;
         let u = (self.rng.next_u64() >> 11) as f64 * TWO_POW_NEG_53;
         (2.0 * u - 1.0) * 3f64.sqrt()
@@ -172,7 +177,7 @@ mod tests {
             let n = 400_000;
             let mut sum2 = 0.0;
             for i in 0..n {
-                let y = bp.normalized(noise.next(), fc, q, fs);
+                let y = bp.normalized(noise.sample(), fc, q, fs);
                 if i >= 10_000 {
                     sum2 += y * y;
                 }
@@ -197,7 +202,7 @@ mod tests {
         let (mut s, mut s2) = (0.0, 0.0);
         let count = 200_000;
         for _ in 0..count {
-            let x = n.next();
+            let x = n.sample();
             s += x;
             s2 += x * x;
         }
@@ -212,7 +217,7 @@ mod tests {
         let mut s = Smoother::new(0.0, one_pole_coefficient(0.02, fs));
         s.target = 1.0;
         for _ in 0..(0.02 * fs) as usize {
-            s.next();
+            s.step();
         }
         assert!(
             (s.value - (1.0 - (-1f64).exp())).abs() < 1e-3,

@@ -154,8 +154,8 @@ impl Synth {
             wind_center_hz: cfg.wind.center_hz_at_reference,
             wind_q: cfg.wind.q_factor,
         };
-        let voice = EngineVoice {
-            phases: vec![Phase::default(); e.tones.len()],
+        let voice = |phase: f64| EngineVoice {
+            phases: vec![Phase::at(phase); e.tones.len()],
             jet: BandPass::default(),
         };
         let k = p.smooth_k;
@@ -163,7 +163,10 @@ impl Synth {
         let g = &cfg.gear;
         let f = &cfg.flaps;
         Ok(Synth {
-            engines: [voice.clone(), voice],
+            // The right engine's tones start a quarter cycle on: at equal rpm the two engines'
+            // tones (one through the cross-feed) then add in power, as two real engines' do,
+            // not in amplitude as copies of one signal would.
+            engines: [voice(0.0), voice(0.25)],
             rpm: [Smoother::new(0.0, k); 2],
             tas: Smoother::new(0.0, k),
             qbar: Smoother::new(0.0, k),
@@ -304,14 +307,14 @@ impl Synth {
     pub fn next_frame(&mut self) -> [f64; 2] {
         let fs = self.p.fs;
         // The same draws every sample, whatever sounds: the noise does not depend on the state.
-        let n_jet = [self.noise.next(), self.noise.next()];
-        let n_wind = [self.noise.next(), self.noise.next()];
-        let n_rumble = self.noise.next();
-        let n_hiss = self.noise.next();
+        let n_jet = [self.noise.sample(), self.noise.sample()];
+        let n_wind = [self.noise.sample(), self.noise.sample()];
+        let n_rumble = self.noise.sample();
+        let n_hiss = self.noise.sample();
 
         let mut eng = [0.0; 2];
         for (i, out) in eng.iter_mut().enumerate() {
-            let x = self.rpm[i].next() / 100.0;
+            let x = self.rpm[i].step() / 100.0;
             let v = &mut self.engines[i];
             let shaft_hz = self.p.shaft_hz * x;
             let mut y = 0.0;
@@ -327,8 +330,8 @@ impl Synth {
         }
 
         // Airflow: amplitude with the dynamic pressure, spectrum with the airspeed.
-        let q_rel = self.qbar.next() / self.p.wind_qbar;
-        let fc_wind = self.p.wind_center_hz * self.tas.next() / self.p.wind_tas;
+        let q_rel = self.qbar.step() / self.p.wind_qbar;
+        let fc_wind = self.p.wind_center_hz * self.tas.step() / self.p.wind_tas;
         let mut wind = [0.0; 2];
         for (c, w) in wind.iter_mut().enumerate() {
             *w = self.p.wind_rms
@@ -339,14 +342,14 @@ impl Synth {
         // Sources in the middle of the cab: the same on both speakers.
         let mut centre = 0.0;
         let sw = &self.cfg.stall_warning;
-        let env = self.stall.next();
+        let env = self.stall.step();
         let shake = 0.5 * (1.0 - self.shaker.sine(sw.shaker_hz, fs));
         let rattle = self.rattle.sine(sw.rattle_hz, fs);
         centre += tone_peak(sw.level_db) * alias_gain(sw.rattle_hz, fs) * env * shake * rattle;
 
         let g = &self.cfg.gear;
-        let gear_env = self.gear_moving.next();
-        let down = self.gear_pos.next();
+        let gear_env = self.gear_moving.step();
+        let down = self.gear_pos.step();
         let rumble = self
             .rumble
             .normalized(n_rumble, g.rumble_center_hz, g.rumble_q_factor, fs);
@@ -358,7 +361,7 @@ impl Synth {
         self.thump_peak *= self.thump_decay;
 
         let f = &self.cfg.flaps;
-        let flap_env = self.flaps_moving.next();
+        let flap_env = self.flaps_moving.step();
         let tone = self.flap_tone.sine(f.motion_tone_hz, fs);
         let hiss = self.hiss.normalized(
             n_hiss,
@@ -370,7 +373,7 @@ impl Synth {
             * (tone_peak(f.motion_tone_level_db) * alias_gain(f.motion_tone_hz, fs) * tone
                 + rms_of_level(f.motion_noise_level_db) * hiss);
 
-        let m = self.master.next();
+        let m = self.master.step();
         let c = self.p.cross;
         [
             m * (eng[0] + c * eng[1] + wind[0] + centre),

@@ -200,6 +200,16 @@ fn only_the_left_engine_running_is_heard_left_and_only_through_the_cross_feed_ri
     // And the mirror image.
     let (l, r) = render(&cfg, 0.5, |_| cruise(0.0, 85.0));
     assert!(db(rms(&l)) - db(rms(&r)) < -10.0);
+    // Both engines at the same rpm: the other engine's tone, through the cross-feed, adds in
+    // power (1 + c^2), as two engines' tones do, not in amplitude (1 + c) as one signal's copy.
+    let one = amplitude(&render(&cfg, 0.5, |_| cruise(85.0, 0.0)).0, f);
+    let both = amplitude(&render(&cfg, 0.5, |_| cruise(85.0, 85.0)).0, f);
+    let c = 10f64.powf(cfg.output.cross_feed_db / 20.0);
+    let gain = db(both) - db(one);
+    assert!(
+        (gain - 10.0 * (1.0 + c * c).log10()).abs() < 0.1,
+        "the second engine adds {gain:.2} dB"
+    );
 }
 
 #[test]

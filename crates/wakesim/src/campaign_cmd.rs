@@ -34,7 +34,7 @@ const PILOTS: &[(&str, &str)] = &[("default", PILOT_DEFAULT_TOML)];
 pub enum CampaignCommand {
     /// Fly a campaign run by run in the cockpit, each followed by the seed 001 Appendix B
     /// questionnaire and hazard rating scale; stops and resumes where it left off.
-    Fly(FlyArgs),
+    Fly(Box<FlyArgs>),
     /// Print a campaign's runs in draw order (what `fly` and `sweep` will fly).
     Plan {
         /// Campaign file, or an embedded campaign (table5, table5-sweep).
@@ -224,7 +224,7 @@ fn load_campaign(arg: &str) -> Result<CampaignInputs> {
 
 pub fn campaign(cmd: CampaignCommand) -> Result<()> {
     match cmd {
-        CampaignCommand::Fly(a) => fly(a),
+        CampaignCommand::Fly(a) => fly(*a),
         CampaignCommand::Plan { campaign, limit } => plan(&campaign, limit),
     }
 }

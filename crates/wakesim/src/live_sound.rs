@@ -183,7 +183,7 @@ fn open(cfg: &SoundConfig, volume_db: f64, device: Option<&str>) -> Result<LiveS
         .with_context(|| format!("{id}: no output configuration"))?;
     let config: cpal::StreamConfig = supported.config();
     let rate = config.sample_rate;
-    let mut synth = Synth::new(cfg, rate).with_context(|| format!("{id}"))?;
+    let mut synth = Synth::new(cfg, rate).with_context(|| id.clone())?;
     synth.set_volume_db(volume_db);
     let (tx, rx) = bounded::<SoundInput>(CHANNEL_TICKS);
     let frames = Arc::new(AtomicU64::new(0));

@@ -355,7 +355,7 @@ fn stream(
         render_until(synth, t, &mut frames, n)?;
         last_t = Some(t);
         synth.update(&input);
-        if n % 256 == 0 {
+        if n.is_multiple_of(256) {
             progress(consumed);
         }
     }
