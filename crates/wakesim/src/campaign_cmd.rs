@@ -29,7 +29,7 @@ use loader::CampaignInputs;
 pub enum CampaignCommand {
     /// Fly a campaign run by run in the cockpit, each followed by the seed 001 Appendix B
     /// questionnaire and hazard rating scale; stops and resumes where it left off.
-    Fly(FlyArgs),
+    Fly(Box<FlyArgs>),
     /// Print a campaign's runs in draw order (what `fly` and `sweep` will fly).
     Plan {
         /// Campaign file, or an embedded campaign (table5, table5-sweep).
@@ -71,6 +71,8 @@ pub struct FlyArgs {
     /// Cockpit: stream motion-platform packets to HOST:PORT (UDP, send only).
     #[arg(long, conflicts_with = "pilot_model")]
     pub motion_udp: Option<String>,
+    #[command(flatten)]
+    pub sound: crate::live_sound::SoundOptions,
 }
 
 #[derive(clap::Args)]
@@ -144,7 +146,7 @@ fn load_campaign(arg: &str) -> Result<CampaignInputs> {
 
 pub fn campaign(cmd: CampaignCommand) -> Result<()> {
     match cmd {
-        CampaignCommand::Fly(a) => fly(a),
+        CampaignCommand::Fly(a) => fly(*a),
         CampaignCommand::Plan { campaign, limit } => plan(&campaign, limit),
     }
 }
@@ -428,6 +430,7 @@ fn fly(a: FlyArgs) -> Result<()> {
         &ci.pilot_text,
         &a.pilot,
     )?;
+    let live_sound = crate::live_sound::for_session(&a.sound, &ci.setup.base.aircraft)?;
     let (tx, rx) = unbounded::<ToCockpit>();
     let (pilot, out) = (a.pilot.clone(), a.out.clone());
     // The terminal (prompts, questionnaire) on its own thread: the window's event loop must
@@ -461,6 +464,7 @@ fn fly(a: FlyArgs) -> Result<()> {
         parquet: false,
         smoke: false,
         flight_director: configs::flight_director()?,
+        sound: live_sound.as_ref().map(|s| s.sender()),
     };
     let mut session = WindowSession::new(shared, director, input)?;
     let ui = crate::window::run_window(size, &mut session);
@@ -469,6 +473,9 @@ fn fly(a: FlyArgs) -> Result<()> {
     // Dropping the session drops the director: a campaign thread waiting for a run learns
     // that the window has gone.
     drop(session);
+    if let Some(s) = live_sound {
+        s.report();
+    }
     ui?;
     rest?;
     // After a run ended by quitting or closing the window, the campaign thread stops at once;
