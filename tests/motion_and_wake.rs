@@ -173,10 +173,15 @@ fn wake_map_writes_csv_and_png_with_the_right_signs() {
         })
         .unwrap();
     assert!(mid[7] > 0.0, "cz midway {}", mid[7]);
-    assert_eq!(
-        &fs::read(d.path().join("m/wake_map.png")).unwrap()[1..4],
-        b"PNG"
-    );
+    // One heat map per moment: roll, pitch, yaw.
+    for m in ["cl", "cm", "cn"] {
+        let png = fs::read(d.path().join(format!("m/wake_map_{m}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "wake_map_{m}.png");
+        // Width and height from the IHDR chunk.
+        let be = |k: usize| u32::from_be_bytes([png[k], png[k + 1], png[k + 2], png[k + 3]]);
+        assert_eq!((be(16), be(20)), (960, 720), "wake_map_{m}.png size");
+    }
+    assert!(stdout(&o).contains("wake_map_cm.png"), "{}", stdout(&o));
 }
 
 #[test]

@@ -50,6 +50,7 @@ fn bench(c: &mut Criterion) {
                 )
             })
             .collect(),
+        x_marks: vec![],
     };
     c.bench_function("stacked_900x900_4panels_8x7200pts", |b| {
         b.iter(|| plot::stacked_time_history(black_box(&stacked)))

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use plot::{
     Axis, BodePlot, BodeSeries, Canvas, FrequencyResponse, HeatMap, LegendPosition, LinePlot,
     LineStyle, Mark, Marker, MarkerShape, Panel, Rgb, ScatterGroup, ScatterPlot, ScatterPoint,
-    Series, StackedPlot,
+    Series, StackedPlot, XMark,
 };
 
 /// Second-order high-pass s²/(s² + 2ζωs + ω²) cascaded with a first-order s/(s + ω₁):
@@ -119,7 +119,7 @@ fn time_history() -> StackedPlot {
     };
     StackedPlot {
         canvas: Canvas::new(900, 900).title("Wake vortex encounter, Learjet behind B-727"),
-        x_axis: Axis::new("Time, t (s)"),
+        x_axis: Axis::new("Time, t (s)").margin_pct(0.0),
         panels: vec![
             Panel::new(Axis::new("Bank angle, φ (deg)"), pair(phi_f, phi_s)),
             Panel {
@@ -135,6 +135,7 @@ fn time_history() -> StackedPlot {
                 ..Panel::new(Axis::new("Aileron, δa (deg)"), pair(da_f, da_s))
             },
         ],
+        x_marks: vec![XMark::new(8.0, "vortex entry, 8 s")],
     }
 }
 

@@ -1,6 +1,7 @@
 //! Bode plots: gain (dB) over phase (deg) against log frequency, each series with an optional
 //! analytic line and optional measured points.
 
+use crate::elements::Sample;
 use crate::figure::Rendered;
 use crate::render::{self, Curve, FigureSpec, Layer, LegendEntry, PanelSpec};
 use crate::ticks::StepFamily;
@@ -14,7 +15,8 @@ pub struct FrequencyResponse {
     pub frequency: Vec<f64>,
     /// Gain at each frequency, dB.
     pub gain_db: Vec<f64>,
-    /// Phase at each frequency, deg (drawn as given: unwrap it first if needed).
+    /// Phase at each frequency, deg, in any branch: [`BodePlot::unwrap_phase`] makes it
+    /// continuous.
     pub phase_deg: Vec<f64>,
 }
 
@@ -66,7 +68,19 @@ pub struct BodePlot {
     pub series: Vec<BodeSeries>,
     /// Legend placement in the gain panel.
     pub legend: LegendPosition,
+    /// Draw each phase continuous ([`crate::unwrap_phase_deg`]: no 360 deg jumps), with the
+    /// points moved by whole turns onto the branch of their series' line.
+    pub unwrap_phase: bool,
+    /// What the lines are (e.g. `"transfer function"`), a legend row with a grey line sample;
+    /// empty for none.
+    pub line_label: String,
+    /// What the points are (e.g. `"measured"`), a legend row with a grey marker; empty for
+    /// none.
+    pub points_label: String,
 }
+
+/// Grey of the legend rows that explain lines and points (they apply to every series).
+const KEY_COLOR: Rgb = Rgb(0x50, 0x50, 0x50);
 
 impl Default for BodePlot {
     fn default() -> Self {
@@ -77,6 +91,9 @@ impl Default for BodePlot {
             phase_axis: Axis::new("Phase (deg)"),
             series: Vec::new(),
             legend: LegendPosition::Auto,
+            unwrap_phase: true,
+            line_label: String::new(),
+            points_label: String::new(),
         }
     }
 }
@@ -96,10 +113,11 @@ fn check_response(what: &str, r: &FrequencyResponse) -> Result<(), PlotError> {
     Ok(())
 }
 
-/// Gain and phase layers of one response.
+/// Gain and phase layers of one response (`phase_deg` as drawn, e.g. unwrapped).
 fn response_layers<'a>(
     what: &str,
     r: &'a FrequencyResponse,
+    phase_deg: &'a [f64],
     color: Rgb,
     width_px: f64,
     style: LineStyle,
@@ -116,7 +134,40 @@ fn response_layers<'a>(
             marker,
         })
     };
-    (curve(&r.gain_db, "gain"), curve(&r.phase_deg, "phase"))
+    (curve(&r.gain_db, "gain"), curve(phase_deg, "phase"))
+}
+
+/// The phase of `r` as drawn: with the series' line (frequency and unwrapped phase), each
+/// point moved by the whole turns that bring it nearest the line at the line's closest
+/// frequency (measured points are sparse: unwrapping them alone would need less than half a
+/// turn between neighbours); without a line, unwrapped.
+fn drawn_phase(r: &FrequencyResponse, line: Option<(&[f64], &[f64])>) -> Vec<f64> {
+    let Some((lf, lp)) = line else {
+        return crate::unwrap_phase_deg(&r.phase_deg);
+    };
+    let line: Vec<(f64, f64)> = lf
+        .iter()
+        .zip(lp)
+        .filter(|(f, p)| f.is_finite() && **f > 0.0 && p.is_finite())
+        .map(|(f, p)| (*f, *p))
+        .collect();
+    if line.is_empty() {
+        return crate::unwrap_phase_deg(&r.phase_deg);
+    }
+    r.frequency
+        .iter()
+        .zip(&r.phase_deg)
+        .map(|(&f, &ph)| {
+            if !(f.is_finite() && f > 0.0 && ph.is_finite()) {
+                return ph;
+            }
+            let nearest = line
+                .iter()
+                .min_by(|a, b| (a.0 / f).ln().abs().total_cmp(&(b.0 / f).ln().abs()))
+                .map_or(ph, |l| l.1);
+            crate::phase::align_to(&[ph], nearest)[0]
+        })
+        .collect()
 }
 
 impl BodePlot {
@@ -128,9 +179,8 @@ impl BodePlot {
                 expected: "series",
             });
         }
-        let mut gain = Vec::new();
-        let mut phase = Vec::new();
-        let mut entries = Vec::new();
+        // Phases as drawn, per series: (line, points).
+        let mut phases: Vec<(Option<Vec<f64>>, Option<Vec<f64>>)> = Vec::new();
         for (i, s) in self.series.iter().enumerate() {
             let what = crate::line::series_what("", i, &s.name);
             if s.line.is_none() && s.points.is_none() {
@@ -139,34 +189,97 @@ impl BodePlot {
                     expected: "line or points response",
                 });
             }
+            if let Some(r) = &s.line {
+                check_response(&format!("{what} line"), r)?;
+            }
+            if let Some(r) = &s.points {
+                check_response(&format!("{what} points"), r)?;
+            }
+            if !self.unwrap_phase {
+                phases.push((None, None));
+                continue;
+            }
+            let line = s.line.as_ref().map(|r| drawn_phase(r, None));
+            let points = s.points.as_ref().map(|r| {
+                let reference = s.line.as_ref().zip(line.as_ref());
+                drawn_phase(
+                    r,
+                    reference.map(|(l, p)| (l.frequency.as_slice(), p.as_slice())),
+                )
+            });
+            phases.push((line, points));
+        }
+        let mut gain = Vec::new();
+        let mut phase = Vec::new();
+        let mut entries = Vec::new();
+        for (i, (s, (line_phase, points_phase))) in self.series.iter().zip(&phases).enumerate() {
+            let what = crate::line::series_what("", i, &s.name);
             let color = s.color.unwrap_or_else(|| palette_color(i));
-            let mut entry = LegendEntry {
-                label: s.name.clone(),
-                line: None,
-                marker: None,
-            };
+            let mut sample = Sample::none();
             if let Some(r) = &s.line {
                 let w = format!("{what} line");
-                check_response(&w, r)?;
-                let (g, p) = response_layers(&w, r, color, s.width_px, s.line_style, None);
+                let ph = line_phase.as_deref().unwrap_or(&r.phase_deg);
+                let (g, p) = response_layers(&w, r, ph, color, s.width_px, s.line_style, None);
                 gain.push(g);
                 phase.push(p);
                 if s.line_style != LineStyle::None {
-                    entry.line = Some((color, s.width_px, s.line_style));
+                    sample.line = Some((color, s.width_px, s.line_style));
                 }
             }
             if let Some(r) = &s.points {
                 let w = format!("{what} points");
-                check_response(&w, r)?;
-                let (g, p) =
-                    response_layers(&w, r, color, s.width_px, LineStyle::None, Some(s.marker));
+                let ph = points_phase.as_deref().unwrap_or(&r.phase_deg);
+                let (g, p) = response_layers(
+                    &w,
+                    r,
+                    ph,
+                    color,
+                    s.width_px,
+                    LineStyle::None,
+                    Some(s.marker),
+                );
                 gain.push(g);
                 phase.push(p);
-                entry.marker = Some((s.marker, color));
+                // The colour names the series; the marker shape is explained once by the
+                // points row, unless there is no line to show the colour.
+                if sample.line.is_none() || self.points_label.is_empty() {
+                    sample.markers.push((s.marker, color));
+                }
             }
             if !s.name.is_empty() {
-                entries.push(entry);
+                entries.push(LegendEntry {
+                    label: s.name.clone(),
+                    sample,
+                });
             }
+        }
+        if !self.line_label.is_empty() {
+            let style = self
+                .series
+                .iter()
+                .find(|s| s.line.is_some())
+                .map_or((1.75, LineStyle::Solid), |s| (s.width_px, s.line_style));
+            entries.push(LegendEntry {
+                label: self.line_label.clone(),
+                sample: Sample {
+                    line: Some((KEY_COLOR, style.0, style.1)),
+                    markers: Vec::new(),
+                },
+            });
+        }
+        if !self.points_label.is_empty() {
+            let marker = self
+                .series
+                .iter()
+                .find(|s| s.points.is_some())
+                .map_or(BodeSeries::default().marker, |s| s.marker);
+            entries.push(LegendEntry {
+                label: self.points_label.clone(),
+                sample: Sample {
+                    line: None,
+                    markers: vec![(marker, KEY_COLOR)],
+                },
+            });
         }
         let spec = FigureSpec {
             canvas: &self.canvas,
@@ -192,6 +305,7 @@ impl BodePlot {
             ],
             heat: None,
             equal_aspect: false,
+            x_marks: &[],
         };
         render::render(&spec)
     }

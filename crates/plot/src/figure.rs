@@ -18,6 +18,8 @@ pub struct Canvas {
     pub height_px: u32,
     /// Title centred above the plot area; empty for none.
     pub title: String,
+    /// A second, smaller title line under the title (e.g. the condition flown); empty for none.
+    pub subtitle: String,
     /// Size of tick labels; axis labels, legend and title scale from it.
     pub font_size_px: f64,
 }
@@ -28,6 +30,7 @@ impl Default for Canvas {
             width_px: 960,
             height_px: 640,
             title: String::new(),
+            subtitle: String::new(),
             font_size_px: 14.0,
         }
     }
@@ -46,6 +49,12 @@ impl Canvas {
     /// Sets the title.
     pub fn title(mut self, title: impl Into<String>) -> Self {
         self.title = title.into();
+        self
+    }
+
+    /// Sets the subtitle.
+    pub fn subtitle(mut self, subtitle: impl Into<String>) -> Self {
+        self.subtitle = subtitle.into();
         self
     }
 
@@ -79,19 +88,37 @@ pub enum Scale {
     Log10,
 }
 
+/// Margin added on each side of an automatic range, % of the data span.
+pub const DEFAULT_MARGIN_PCT: f64 = 3.0;
+
 /// One axis: label (with its unit), scale, optional fixed range and tick step.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     /// Label including the unit, e.g. `"Bank angle, φ (deg)"`.
     pub label: String,
     /// Linear or log10.
     pub scale: Scale,
-    /// Fixed `(min, max)`; `None` fits the data, widened to round tick values (whole decades
-    /// on log axes). Data outside a fixed range are clipped at the frame.
+    /// Fixed `(min, max)`; `None` fits the finite data with [`Axis::margin_pct`] on each
+    /// side (in decades on log axes). Data outside a fixed range are clipped at the frame.
     pub range: Option<(f64, f64)>,
+    /// Margin of an automatic range on each side, % of the data span (0 puts the extreme
+    /// points on the frame, e.g. for a time axis).
+    pub margin_pct: f64,
     /// Fixed spacing of labelled ticks on a linear axis; `None` picks a round step for the
     /// axis length. Ignored on log axes (ticks sit on decades).
     pub tick_step: Option<f64>,
+}
+
+impl Default for Axis {
+    fn default() -> Self {
+        Axis {
+            label: String::new(),
+            scale: Scale::Linear,
+            range: None,
+            margin_pct: DEFAULT_MARGIN_PCT,
+            tick_step: None,
+        }
+    }
 }
 
 impl Axis {
@@ -112,6 +139,12 @@ impl Axis {
     /// Fixes the range.
     pub fn range(mut self, min: f64, max: f64) -> Self {
         self.range = Some((min, max));
+        self
+    }
+
+    /// Sets the margin of an automatic range, % of the data span on each side.
+    pub fn margin_pct(mut self, margin_pct: f64) -> Self {
+        self.margin_pct = margin_pct;
         self
     }
 
@@ -151,6 +184,13 @@ impl Axis {
                     expected: "a step giving at most 400 ticks over the range",
                 });
             }
+        }
+        if !(self.margin_pct.is_finite() && (0.0..=50.0).contains(&self.margin_pct)) {
+            return Err(PlotError::InvalidOption {
+                what: format!("{what} margin_pct"),
+                value: self.margin_pct,
+                expected: "a finite margin in 0..=50 %",
+            });
         }
         if let Some(step) = self.tick_step
             && !(step.is_finite() && step > 0.0)
@@ -231,6 +271,35 @@ impl Series {
     pub fn marker(mut self, marker: Marker) -> Self {
         self.marker = Some(marker);
         self
+    }
+}
+
+/// A vertical line across every panel at one x value (an event such as the first wake
+/// contact), with a legend entry in the first panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct XMark {
+    /// Position on the x axis; a mark outside the x range is not drawn.
+    pub x: f64,
+    /// Legend text; empty keeps it out of the legend.
+    pub label: String,
+    /// Colour.
+    pub color: Rgb,
+    /// Line style (dashed by default, so it is not taken for data).
+    pub style: LineStyle,
+    /// Line width, logical px.
+    pub width_px: f64,
+}
+
+impl XMark {
+    /// A dark grey dashed line at `x` with `label`.
+    pub fn new(x: f64, label: impl Into<String>) -> Self {
+        XMark {
+            x,
+            label: label.into(),
+            color: Rgb(0x40, 0x40, 0x40),
+            style: LineStyle::Dashed,
+            width_px: 1.5,
+        }
     }
 }
 

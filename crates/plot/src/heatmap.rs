@@ -1,11 +1,24 @@
 //! Heat maps: a scalar field over a regular grid in a diverging colour map centred on zero,
 //! with a colour bar and labelled marks (e.g. vortex cores).
 
-use crate::figure::{PixelRect, Rendered};
-use crate::render::{self, FigureSpec, PanelSpec};
-use crate::surface::{Align, CAP_HEIGHT, DESCENT, Surface};
-use crate::ticks::{self, AxisMap, StepFamily, Tick};
-use crate::{Axis, Canvas, LegendPosition, Marker, MarkerShape, PlotError, Rgb, diverging_color};
+use plotters::chart::ChartBuilder;
+use plotters::coord::Shift;
+use plotters::drawing::DrawingArea;
+use plotters::element::Rectangle;
+use plotters::prelude::BitMapBackend;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, ShapeStyle};
+
+use crate::elements::{Geom, GeomElement};
+use crate::figure::{AxisFrame, PanelFrame, PixelRect, Rendered};
+use crate::render::{self, BarMetrics, FigureSpec, PanelSpec};
+use crate::surface::{self, CAP_HEIGHT, CENTRE_LIFT, SS, draw_err, p, rgb, text_width};
+use crate::ticks::{self, AxisCoord, AxisMap, StepFamily, Tick};
+use crate::{
+    Axis, Canvas, LegendPosition, LineStyle, MarkerShape, PlotError, Rgb, Scale, diverging_color,
+};
+
+const TEXT: Rgb = Rgb(0x10, 0x10, 0x10);
 
 /// How values between grid samples are coloured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -294,6 +307,7 @@ impl HeatMap {
                 legend: LegendPosition::Hidden,
                 legend_entries: Vec::new(),
             }],
+            x_marks: &[],
             heat: Some(HeatSpec {
                 z: &self.z,
                 nx,
@@ -316,20 +330,23 @@ pub fn heat_map(map: &HeatMap) -> Result<Vec<u8>, PlotError> {
     Ok(map.render()?.png)
 }
 
+/// Gap between the plot area and the colour bar, and the bar's width, in font sizes.
+pub(crate) const BAR_GAP_EM: f64 = 0.9;
+pub(crate) const BAR_WIDTH_EM: f64 = 1.1;
+
 /// Colour bar ticks over `-limit..=limit` (always through zero).
 pub(crate) fn colorbar_ticks(h: &HeatSpec<'_>, len_px: f64, spacing_px: f64) -> Vec<Tick> {
     let step = ticks::linear_step(-h.limit, h.limit, len_px, spacing_px, StepFamily::Decimal);
     ticks::linear_ticks(-h.limit, h.limit, step)
 }
 
-/// Paints the field into the plot area.
-pub(crate) fn draw_field(
-    s: &mut Surface<'_>,
+/// The field over the plot area as a supersampled RGB image.
+pub(crate) fn field_image(
     h: &HeatSpec<'_>,
     rect: &PixelRect,
     xm: &AxisMap,
     ym: &AxisMap,
-) -> Result<(), PlotError> {
+) -> Vec<u8> {
     let (w, ht) = (rect.right_px - rect.left_px, rect.bottom_px - rect.top_px);
     // Grid weights of every pixel column and row, from pixel centres.
     let cols: Vec<GridWeight> = (0..w.max(0.0) as usize)
@@ -345,31 +362,111 @@ pub(crate) fn draw_field(
         })
         .collect();
     let (Some(last_col), Some(last_row)) = (cols.last().copied(), rows.last().copied()) else {
-        return Ok(());
+        return Vec::new();
     };
     let lut = ColorLut::new();
-    render::fill_field(s, rect, |lx, ly| {
+    render::field(rect, |lx, ly| {
         let wx = cols.get((lx - rect.left_px) as usize).unwrap_or(&last_col);
         let wy = rows.get((ly - rect.top_px) as usize).unwrap_or(&last_row);
         lut.get(h.sample_at(wx, wy) / h.limit)
     })
 }
 
-/// Paints the colour bar gradient.
+/// Draws the colour bar right of the field's plot area `field` as a chart of its own (the
+/// gradient, plotters' axis with ticks and labels at the right, the z label); returns its
+/// frame (x 0..1, y `-limit..limit`).
 pub(crate) fn draw_colorbar(
-    s: &mut Surface<'_>,
-    _h: &HeatSpec<'_>,
-    rect: &PixelRect,
-) -> Result<(), PlotError> {
-    let ht = rect.bottom_px - rect.top_px;
-    render::fill_field(s, rect, |_, ly| {
-        diverging_color(2.0 * (rect.bottom_px - ly) / ht - 1.0)
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    h: &HeatSpec<'_>,
+    field: &PixelRect,
+    m: &BarMetrics,
+) -> Result<PanelFrame, PlotError> {
+    let f = m.f;
+    let left = (field.right_px + BAR_GAP_EM * f).round();
+    let bar = PixelRect {
+        left_px: left,
+        top_px: field.top_px,
+        right_px: left + (BAR_WIDTH_EM * f).round(),
+        bottom_px: field.bottom_px,
+    };
+    let len = bar.bottom_px - bar.top_px;
+    let y = AxisCoord {
+        map: AxisMap {
+            scale: Scale::Linear,
+            lo: -h.limit,
+            hi: h.limit,
+        },
+        ticks: colorbar_ticks(h, len, 3.5 * f),
+    };
+    let x = AxisCoord {
+        map: AxisMap {
+            scale: Scale::Linear,
+            lo: 0.0,
+            hi: 1.0,
+        },
+        ticks: Vec::new(),
+    };
+    let mut lw: f64 = 0.0;
+    for t in &y.ticks {
+        if let Some(l) = &t.label {
+            lw = lw.max(text_width(l, f)?);
+        }
+    }
+    let label_w = (m.label_dist
+        + lw
+        + if h.z_label.is_empty() {
+            0.0
+        } else {
+            0.5 * f + m.label_fs
+        })
+    .ceil();
+    let bar_w = bar.right_px - bar.left_px;
+    let area = root.clone().shrink(
+        (p(bar.left_px), p(bar.top_px)),
+        (p(bar_w + label_w), p(len)),
+    );
+    let mut chart = ChartBuilder::on(&area)
+        .right_y_label_area_size(p(label_w))
+        .build_cartesian_2d(x, y.clone())
+        .map_err(draw_err)?;
+    let img = render::field(&bar, |_, ly| {
+        diverging_color(2.0 * (bar.bottom_px - ly) / len - 1.0)
+    });
+    render::blit(root, &bar, img)?;
+    let yc = y.clone();
+    let fmt_y = move |v: &f64| yc.label(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_mesh()
+        .disable_x_axis()
+        .label_style(surface::text_style(f, TEXT))
+        .axis_desc_style(surface::text_style(m.label_fs, TEXT))
+        .axis_style(ShapeStyle::from(&rgb(Rgb::BLACK)).stroke_width(SS as u32))
+        .set_all_tick_mark_size(p(m.tick_len))
+        .y_label_offset(p(CENTRE_LIFT * f))
+        .y_label_formatter(&fmt_y);
+    if !h.z_label.is_empty() {
+        mesh.y_desc(h.z_label);
+    }
+    mesh.draw().map_err(draw_err)?;
+    render::draw_frame(root, &bar)?;
+    Ok(PanelFrame {
+        area: bar,
+        x: AxisFrame {
+            scale: Scale::Linear,
+            min: 0.0,
+            max: 1.0,
+        },
+        y: AxisFrame {
+            scale: Scale::Linear,
+            min: -h.limit,
+            max: h.limit,
+        },
     })
 }
 
-/// Draws the marks and their labels.
+/// Draws the marks (with a white halo) and their labels (on a white box).
 pub(crate) fn draw_marks(
-    s: &mut Surface<'_>,
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
     h: &HeatSpec<'_>,
     rect: &PixelRect,
     xm: &AxisMap,
@@ -386,17 +483,22 @@ pub(crate) fn draw_marks(
         }
         let px = rect.left_px + fx * (rect.right_px - rect.left_px);
         let py = rect.bottom_px - fy * (rect.bottom_px - rect.top_px);
-        let marker = Marker {
+        let geom = Geom {
+            runs: Vec::new(),
+            markers: vec![((px, py), true)],
+            color: m.color,
+            width_px: 1.0,
+            style: LineStyle::None,
             shape: m.shape,
-            size_px: m.size_px,
-            filled: true,
+            marker_size_px: m.size_px,
+            halo: Some(Rgb::WHITE),
         };
-        render::draw_marker_halo(s, (px, py), marker, m.color, Rgb::WHITE)?;
+        root.draw(&GeomElement(geom)).map_err(draw_err)?;
         if m.label.is_empty() {
             continue;
         }
         let r = m.size_px / 2.0;
-        let w = s.text_width(&m.label, fs)?;
+        let w = text_width(&m.label, fs)?;
         let mut x0 = px + r + 0.5 * font_px;
         if x0 + w + 3.0 > rect.right_px {
             x0 = px - r - 0.5 * font_px - w;
@@ -405,12 +507,18 @@ pub(crate) fn draw_marks(
         if base - CAP_HEIGHT * fs - 3.0 < rect.top_px {
             base = py + r + CAP_HEIGHT * fs + 3.0;
         }
-        s.fill_rect(
-            (x0 - 3.0, base - CAP_HEIGHT * fs - 3.0),
-            (x0 + w + 3.0, base + DESCENT * fs + 2.0),
-            Rgb::WHITE,
-        )?;
-        s.text(&m.label, fs, (x0, base), Align::Left, m.color)?;
+        root.draw(&Rectangle::new(
+            [
+                (p(x0 - 3.0), p(base - CAP_HEIGHT * fs - 3.0)),
+                (p(x0 + w + 3.0), p(base + 0.2 * fs + 2.0)),
+            ],
+            rgb(Rgb::WHITE).filled(),
+        ))
+        .map_err(draw_err)?;
+        // plotters' ab_glyph renderer puts the baseline half a font size below a top anchor.
+        let style = surface::text_style(fs, m.color).pos(Pos::new(HPos::Left, VPos::Top));
+        root.draw_text(&m.label, &style, (p(x0), p(base - fs / 2.0)))
+            .map_err(draw_err)?;
     }
     Ok(())
 }

@@ -11,9 +11,13 @@
 //! | [`ScatterPlot`] | [`scatter_plot`] | groups of filled/hollow markers plus boundaries |
 //! | [`HeatMap`] | [`heat_map`] | diverging field with colour bar and labelled marks |
 //!
-//! Built on plotters' bitmap rasterizer over an in-memory buffer (supersampled 2x for
-//! anti-aliasing) with DejaVu Sans compiled in, so output never depends on installed fonts
-//! and the same input always gives the same bytes. The crate does no file I/O.
+//! Built on plotters' chart layer (`ChartBuilder`: axes, grid, tick labels, axis labels,
+//! legends) over its bitmap backend on an in-memory buffer, supersampled 2x for anti-aliasing,
+//! with DejaVu Sans compiled in, so output never depends on installed fonts and the same input
+//! always gives the same bytes. What plotters does not do is kept here: ranges fitted to the
+//! data, tick steps in degrees and log minor ticks, clipping at the plot area, round-joined
+//! lines, marker shapes, legends placed where they cover no data, colour fields, and phase
+//! unwrapping ([`unwrap_phase_deg`]). The crate does no file I/O.
 //!
 //! ```
 //! use plot::{Axis, Canvas, LinePlot, Rgb, Series};
@@ -36,11 +40,13 @@
 //! ```
 
 mod bode;
+mod elements;
 mod encode;
 mod error;
 mod figure;
 mod heatmap;
 mod line;
+mod phase;
 mod render;
 mod scatter;
 mod style;
@@ -50,11 +56,12 @@ mod ticks;
 pub use bode::{BodePlot, BodeSeries, FrequencyResponse, bode_plot};
 pub use error::PlotError;
 pub use figure::{
-    Axis, AxisFrame, Canvas, MAX_SIDE_PX, MIN_PLOT_AREA_PX, PanelFrame, PixelRect, Rendered, Scale,
-    Series,
+    Axis, AxisFrame, Canvas, DEFAULT_MARGIN_PCT, MAX_SIDE_PX, MIN_PLOT_AREA_PX, PanelFrame,
+    PixelRect, Rendered, Scale, Series, XMark,
 };
 pub use heatmap::{HeatMap, Mark, Shading, heat_map};
 pub use line::{LinePlot, Panel, StackedPlot, line_plot, stacked_time_history};
+pub use phase::unwrap_phase_deg;
 pub use scatter::{ScatterGroup, ScatterPlot, ScatterPoint, scatter_plot};
 pub use style::{
     LegendPosition, LineStyle, Marker, MarkerShape, NO_DATA_COLOR, PALETTE, Rgb, diverging_color,

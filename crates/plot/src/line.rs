@@ -3,7 +3,7 @@
 use crate::figure::Rendered;
 use crate::render::{self, Curve, FigureSpec, Layer, LegendEntry, PanelSpec};
 use crate::ticks::StepFamily;
-use crate::{Axis, Canvas, LegendPosition, PlotError, Series, palette_color};
+use crate::{Axis, Canvas, LegendPosition, PlotError, Series, XMark, palette_color};
 
 /// Display name of series `i` in errors: its name when it has one.
 pub(crate) fn series_what(prefix: &str, i: usize, name: &str) -> String {
@@ -74,6 +74,7 @@ impl LinePlot {
             }],
             heat: None,
             equal_aspect: false,
+            x_marks: &[],
         };
         render::render(&spec)
     }
@@ -104,6 +105,12 @@ impl Panel {
             legend: LegendPosition::Auto,
         }
     }
+
+    /// Sets the legend placement.
+    pub fn legend(mut self, legend: LegendPosition) -> Self {
+        self.legend = legend;
+        self
+    }
 }
 
 /// Time histories in the style of NASA reports: panels stacked top to bottom, all sharing the
@@ -116,6 +123,9 @@ pub struct StackedPlot {
     pub x_axis: Axis,
     /// Panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// Vertical lines across every panel (e.g. the first wake contact), listed in the first
+    /// panel's legend.
+    pub x_marks: Vec<XMark>,
 }
 
 impl StackedPlot {
@@ -141,6 +151,7 @@ impl StackedPlot {
             panels,
             heat: None,
             equal_aspect: false,
+            x_marks: &self.x_marks,
         };
         render::render(&spec)
     }

@@ -1,24 +1,35 @@
-//! The figure engine shared by every plot kind: a vertical stack of plot areas sharing one
-//! x axis, with layout, axes, clipped data layers, legends and (for heat maps) a colour field
-//! and colour bar. Plot kinds translate their options into a [`FigureSpec`].
+//! The figure engine shared by every plot kind, on plotters' chart layer: a vertical stack of
+//! charts (`ChartBuilder`) sharing one x axis, with plotters drawing the axes, grid, tick
+//! marks, tick labels, axis labels and legends (`configure_mesh`,
+//! `configure_series_labels`). This module lays the charts out, chooses ranges and ticks
+//! (ranges fitted to the data; ticks from `ticks`), and hands plotters the data layers as
+//! elements clipped to the plot area (see `elements`). Plot kinds translate their options into
+//! a [`FigureSpec`].
 
-use crate::figure::{AxisFrame, PanelFrame, PixelRect, Rendered};
+use plotters::chart::{ChartBuilder, SeriesLabelPosition};
+use plotters::coord::Shift;
+use plotters::drawing::{DrawingArea, IntoDrawingArea};
+use plotters::element::{BitMapElement, MultiLineText, Rectangle};
+use plotters::prelude::BitMapBackend;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, ShapeStyle, TextStyle};
+
+use crate::elements::{Geom, GeomElement, Sample, SampleElement};
+use crate::figure::{AxisFrame, PanelFrame, PixelRect, Rendered, XMark};
 use crate::heatmap::{self, HeatSpec};
-use crate::surface::{Align, CAP_HEIGHT, DESCENT, Raster, Surface, logical_center};
-use crate::ticks::{self, AxisMap, StepFamily, Tick};
+use crate::surface::{self, CENTRE_LIFT, Raster, SS, draw_err, logical_center, rgb, text_width};
+use crate::ticks::{self, AxisCoord, AxisMap, StepFamily, Tick};
 use crate::{
     Axis, Canvas, LegendPosition, LineStyle, Marker, MarkerShape, PlotError, Rgb, Scale,
     ScatterPoint,
 };
 
-/// Glyph height above the baseline used for layout (DejaVu Sans parentheses/ascenders reach
-/// about 0.65 of the size; a little more keeps accents clear).
-const ASCENT: f64 = 0.70;
 const TEXT: Rgb = Rgb(0x10, 0x10, 0x10);
 const FRAME: Rgb = Rgb::BLACK;
 const GRID_MAJOR: Rgb = Rgb(0xdc, 0xdc, 0xdc);
 const GRID_MINOR: Rgb = Rgb(0xef, 0xef, 0xef);
-const LEGEND_BORDER: Rgb = Rgb(0xa8, 0xa8, 0xa8);
+/// Grey of the legend box border (tests look for it).
+pub(crate) const LEGEND_BORDER: Rgb = Rgb(0xa8, 0xa8, 0xa8);
 
 /// A line (and/or marker) series in data coordinates.
 pub(crate) struct Curve<'a> {
@@ -125,13 +136,12 @@ impl Layer<'_> {
 }
 
 /// One legend row.
+
+/// One legend row: its text and what is drawn beside it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct LegendEntry {
     pub label: String,
-    /// Line sample: colour, width, style.
-    pub line: Option<(Rgb, f64, LineStyle)>,
-    /// Marker sample.
-    pub marker: Option<(Marker, Rgb)>,
+    pub sample: Sample,
 }
 
 impl LegendEntry {
@@ -142,8 +152,10 @@ impl LegendEntry {
         }
         Some(LegendEntry {
             label: name.to_string(),
-            line: (c.style != LineStyle::None).then_some((c.color, c.width_px, c.style)),
-            marker: c.marker.map(|m| (m, c.color)),
+            sample: Sample {
+                line: (c.style != LineStyle::None).then_some((c.color, c.width_px, c.style)),
+                markers: c.marker.map(|m| vec![(m, c.color)]).unwrap_or_default(),
+            },
         })
     }
 }
@@ -168,6 +180,8 @@ pub(crate) struct FigureSpec<'a> {
     pub heat: Option<HeatSpec<'a>>,
     /// Make one x unit as long as one y unit on screen (heat maps of physical space).
     pub equal_aspect: bool,
+    /// Vertical lines across every panel (events), listed in the first panel's legend.
+    pub x_marks: &'a [XMark],
 }
 
 /// Min/max of the values seen.
@@ -193,28 +207,56 @@ impl Extent {
     }
 }
 
-/// Font sizes and spacings derived from the canvas font size.
+/// Font sizes and spacings derived from the canvas font size, logical px.
 struct Metrics {
     f: f64,
     label_fs: f64,
     title_fs: f64,
+    subtitle_fs: f64,
     legend_fs: f64,
     pad: f64,
     tick_len: f64,
-    tick_gap: f64,
+    /// Between a tick label's box and the axis: plotters puts it two tick lengths out.
+    label_dist: f64,
 }
 
 impl Metrics {
     fn new(f: f64) -> Self {
+        let tick_len = (0.35 * f).round().max(2.0);
         Metrics {
             f,
             label_fs: f * 1.08,
             title_fs: f * 1.3,
+            subtitle_fs: f * 1.0,
             legend_fs: f * 0.95,
             pad: (0.8 * f).round(),
-            tick_len: (0.4 * f).round(),
-            tick_gap: 0.3 * f,
+            tick_len,
+            label_dist: 2.0 * tick_len,
         }
+    }
+
+    /// Legend sample width and the gap after it.
+    fn sample_w(&self) -> f64 {
+        (2.3 * self.f).round()
+    }
+    fn sample_gap(&self) -> f64 {
+        (0.5 * self.f).round()
+    }
+    /// Space between a legend box's border and its rows.
+    fn legend_margin(&self) -> f64 {
+        (0.45 * self.f).round()
+    }
+}
+
+/// The range of an axis: the fixed one, or the data extent with the axis' margin.
+fn axis_range(axis: &Axis, ext: Extent) -> (f64, f64) {
+    if let Some(r) = axis.range {
+        return r;
+    }
+    let m = axis.margin_pct / 100.0;
+    match axis.scale {
+        Scale::Linear => ticks::fit_linear(ext.lo, ext.hi, m),
+        Scale::Log10 => ticks::fit_log(ext.lo, ext.hi, m),
     }
 }
 
@@ -225,75 +267,47 @@ fn resolve_axis(
     len_px: f64,
     spacing_px: f64,
     family: StepFamily,
-) -> (AxisMap, Vec<Tick>) {
-    match axis.scale {
+) -> AxisCoord {
+    let (lo, hi) = axis_range(axis, ext);
+    let map = AxisMap {
+        scale: axis.scale,
+        lo,
+        hi,
+    };
+    let ticks = match axis.scale {
         Scale::Linear => {
-            let (lo, hi, step) = match axis.range {
-                Some((lo, hi)) => {
-                    let step = axis
-                        .tick_step
-                        .unwrap_or_else(|| ticks::linear_step(lo, hi, len_px, spacing_px, family));
-                    (lo, hi, step)
-                }
-                None => {
-                    let (dlo, dhi) = ticks::widen_degenerate(ext.lo, ext.hi);
-                    // A user step too fine for the data extent falls back to an automatic one.
-                    let step = axis
-                        .tick_step
-                        .filter(|s| (dhi - dlo) / s <= ticks::MAX_TICKS as f64)
-                        .unwrap_or_else(|| {
-                            ticks::linear_step(dlo, dhi, len_px, spacing_px, family)
-                        });
-                    let (lo, hi) = ticks::auto_linear(dlo, dhi, 1, family, Some(step));
-                    (lo, hi, step)
-                }
-            };
-            let map = AxisMap {
-                scale: Scale::Linear,
-                lo,
-                hi,
-            };
-            (map, ticks::linear_ticks(lo, hi, step))
+            // A user step too fine for the range falls back to an automatic one.
+            let step = axis
+                .tick_step
+                .filter(|s| (hi - lo) / s <= ticks::MAX_TICKS as f64)
+                .unwrap_or_else(|| ticks::linear_step(lo, hi, len_px, spacing_px, family));
+            ticks::linear_ticks(lo, hi, step)
         }
         Scale::Log10 => {
-            let (lo, hi) = axis
-                .range
-                .unwrap_or_else(|| ticks::auto_log(ext.lo, ext.hi));
-            let map = AxisMap {
-                scale: Scale::Log10,
-                lo,
-                hi,
-            };
             let max_labels = (len_px / spacing_px.max(1.0)).floor().max(1.0) as usize;
-            (map, ticks::log_ticks(lo, hi, max_labels))
+            ticks::log_ticks(lo, hi, max_labels)
         }
-    }
+    };
+    AxisCoord { map, ticks }
 }
 
-fn max_label_width(s: &Surface<'_>, ticks: &[Tick], fs: f64) -> Result<f64, PlotError> {
+fn max_label_width(ticks: &[Tick], fs: f64) -> Result<f64, PlotError> {
     let mut w: f64 = 0.0;
     for t in ticks {
         if let Some(l) = &t.label {
-            w = w.max(s.text_width(l, fs)?);
+            w = w.max(text_width(l, fs)?);
         }
     }
     Ok(w)
 }
 
 /// Shrinks a font size so that `text` fits `avail_px` (never below 70% or 6 px).
-fn fit_font(s: &Surface<'_>, text: &str, fs: f64, avail_px: f64) -> Result<f64, PlotError> {
-    let w = s.text_width(text, fs)?;
+fn fit_font(text: &str, fs: f64, avail_px: f64) -> Result<f64, PlotError> {
+    let w = text_width(text, fs)?;
     if w <= avail_px || w <= 0.0 {
         return Ok(fs);
     }
     Ok((fs * avail_px / w).max(fs * 0.7).max(6.0))
-}
-
-/// A resolved plot area.
-struct PanelLayout {
-    rect: PixelRect,
-    y: AxisMap,
-    y_ticks: Vec<Tick>,
 }
 
 fn frame_of(rect: PixelRect, x: &AxisMap, y: &AxisMap) -> PanelFrame {
@@ -319,6 +333,57 @@ fn px_y(rect: &PixelRect, m: &AxisMap, v: f64) -> Option<f64> {
     let f = m.frac(v)?;
     let p = rect.bottom_px - f * (rect.bottom_px - rect.top_px);
     p.is_finite().then_some(p)
+}
+
+/// Physical pixel of a logical coordinate (layout breakpoints are whole logical pixels).
+fn ph(v: f64) -> i32 {
+    surface::p(v)
+}
+
+type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
+
+/// Where a legend goes once the layout is known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LegendAt {
+    None,
+    /// Inside, top-left corner of the box in logical px.
+    Inside(f64, f64),
+    Outside,
+}
+
+/// Everything about one figure's geometry, in whole logical pixels.
+struct Layout {
+    /// Top of the first panel's area.
+    top: f64,
+    /// Height of each plot area.
+    plot_h: f64,
+    gap: f64,
+    /// Left margin before the y label area, and the y label area's width.
+    margin_left: f64,
+    ylabel_w: f64,
+    /// Right margin after the plot area (tick overflow, legends, colour bar).
+    margin_right: f64,
+    xlabel_h: f64,
+    /// Extra space on each side of an equal-aspect plot area.
+    shrink: (f64, f64),
+    x: AxisCoord,
+    ys: Vec<AxisCoord>,
+    rects: Vec<PixelRect>,
+}
+
+/// A legend box size, logical px, as plotters' series-label layout will draw it.
+fn legend_box(m: &Metrics, entries: &[LegendEntry]) -> Result<(f64, f64), PlotError> {
+    let style: TextStyle = surface::text_style(m.legend_fs, TEXT);
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &style);
+    for e in entries {
+        text.push_line(e.label.as_str());
+    }
+    let (w, h) = text.estimate_dimension().map_err(draw_err)?;
+    let margin = m.legend_margin() * 2.0;
+    Ok((
+        f64::from(w) / SS + m.sample_w() + m.sample_gap() + margin,
+        f64::from(h) / SS + margin,
+    ))
 }
 
 /// Renders a figure.
@@ -382,6 +447,23 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
         }
         y_exts.push(y_ext);
     }
+    for (i, mk) in spec.x_marks.iter().enumerate() {
+        let what = format!("x mark {} \"{}\"", i + 1, mk.label);
+        if AxisMap::t(xs, mk.x).is_none() {
+            return Err(PlotError::InvalidOption {
+                what: format!("{what} x"),
+                value: mk.x,
+                expected: "a finite value (> 0 on a log axis)",
+            });
+        }
+        if !(mk.width_px.is_finite() && mk.width_px > 0.0 && mk.width_px <= 20.0) {
+            return Err(PlotError::InvalidOption {
+                what: format!("{what} width_px"),
+                value: mk.width_px,
+                expected: "a finite width in (0, 20] px",
+            });
+        }
+    }
     if let Some(h) = &spec.heat {
         x_ext.add(h.x_range.0);
         x_ext.add(h.x_range.1);
@@ -396,339 +478,211 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
         }
     }
 
-    let mut raster = Raster::new(canvas.width_px, canvas.height_px)?;
-    let mut s = raster.surface();
+    surface::ensure_font()?;
     let m = Metrics::new(canvas.font_size_px);
-    let f = m.f;
-    let (w_img, h_img) = (f64::from(canvas.width_px), f64::from(canvas.height_px));
+    // Marks outside the x range are left out, legend entry and all.
+    let (x_lo, x_hi) = axis_range(spec.x_axis, x_ext);
+    let x_marks: Vec<XMark> = spec
+        .x_marks
+        .iter()
+        .filter(|mk| mk.x >= x_lo && mk.x <= x_hi)
+        .cloned()
+        .collect();
 
-    // Vertical layout.
-    let title_fs = if canvas.title.is_empty() {
-        m.title_fs
-    } else {
-        fit_font(&s, &canvas.title, m.title_fs, w_img - 2.0 * m.pad)?
-    };
-    let mut top = if canvas.title.is_empty() {
-        (m.pad + 0.4 * f).round()
-    } else {
-        (m.pad + title_fs * (ASCENT + DESCENT) + 0.7 * f).round()
-    };
-    let xtick_base = m.tick_len + m.tick_gap + CAP_HEIGHT * f;
-    let xlabel_base = xtick_base + DESCENT * f + 0.55 * f + CAP_HEIGHT * m.label_fs;
-    let bottom_margin = (if spec.x_axis.label.is_empty() {
-        xtick_base + DESCENT * f
-    } else {
-        xlabel_base + DESCENT * m.label_fs
-    } + m.pad)
-        .ceil();
-    let n = spec.panels.len() as f64;
-    let gap = if spec.panels.len() > 1 {
-        (0.9 * f).round()
-    } else {
-        0.0
-    };
-    let mut ph = ((h_img - top - bottom_margin - gap * (n - 1.0)) / n).floor();
-    let min_area = f64::from(crate::MIN_PLOT_AREA_PX);
-    let too_small = |aw: f64, ah: f64| PlotError::TooSmall {
-        width_px: canvas.width_px,
-        height_px: canvas.height_px,
-        area_width_px: aw.max(0.0),
-        area_height_px: ah.max(0.0),
-    };
-    if ph < min_area {
-        return Err(too_small(w_img - 2.0 * m.pad, ph));
-    }
-
-    // Y axes and the left margin.
-    let y_spacing = 3.5 * f;
-    let mut y_resolved = Vec::with_capacity(spec.panels.len());
-    let mut max_yw: f64 = 0.0;
-    for (panel, ext) in spec.panels.iter().zip(&y_exts) {
-        let (map, t) = resolve_axis(panel.y_axis, *ext, ph, y_spacing, panel.y_family);
-        max_yw = max_yw.max(max_label_width(&s, &t, f)?);
-        y_resolved.push((map, t));
-    }
-    let has_ylabel = spec.panels.iter().any(|p| !p.y_axis.label.is_empty());
-    let ylabel_block = if has_ylabel {
-        (ASCENT + DESCENT) * m.label_fs + 0.5 * f
-    } else {
-        0.0
-    };
-    let mut left = (m.pad + ylabel_block + max_yw + m.tick_gap + m.tick_len).ceil();
-    let top_unshifted = top;
-    let mut y_shift = 0.0;
-
-    // Colour bar reserve.
-    let cb = spec
-        .heat
-        .as_ref()
-        .map(|h| heatmap::colorbar_ticks(h, ph, y_spacing));
-    let mut right_margin = match (&spec.heat, &cb) {
-        (Some(h), Some(cbt)) => {
-            let lw = max_label_width(&s, cbt, f)?;
-            let label = if h.z_label.is_empty() {
-                0.0
+    // Legend entries per panel: the x marks' go to the first panel.
+    let mut entries: Vec<Vec<LegendEntry>> = spec
+        .panels
+        .iter()
+        .map(|p| {
+            if p.legend == LegendPosition::Hidden {
+                Vec::new()
             } else {
-                0.5 * f + (ASCENT + DESCENT) * m.label_fs
-            };
-            (0.9 * f + 1.1 * f + m.tick_len + m.tick_gap + lw + label + m.pad).ceil()
-        }
-        _ => (m.pad + 0.3 * f).ceil(),
-    };
-
-    // X axis (two passes: the last tick label may need a wider right margin).
-    let mut x_resolved = None;
-    for _pass in 0..2 {
-        let pw = (w_img - left - right_margin).floor();
-        if pw < min_area {
-            return Err(too_small(pw, ph));
-        }
-        let mut spacing = 6.0 * f;
-        let mut res = resolve_axis(spec.x_axis, x_ext, pw, spacing, spec.x_family);
-        let lw = max_label_width(&s, &res.1, f)?;
-        if lw + 1.5 * f > spacing {
-            spacing = lw + 1.5 * f;
-            res = resolve_axis(spec.x_axis, x_ext, pw, spacing, spec.x_family);
-        }
-        let rect = PixelRect {
-            left_px: left,
-            top_px: 0.0,
-            right_px: left + pw,
-            bottom_px: 1.0,
-        };
-        let mut overflow: f64 = 0.0;
-        for t in &res.1 {
-            if let (Some(l), Some(x)) = (&t.label, px_x(&rect, &res.0, t.value)) {
-                let half = s.text_width(l, f)? / 2.0;
-                overflow = overflow.max(x + half - (w_img - 0.5 * m.pad));
-            }
-        }
-        x_resolved = Some((res, pw));
-        if overflow <= 0.0 || spec.heat.is_some() {
-            break;
-        }
-        right_margin = (right_margin + overflow).ceil();
-    }
-    let ((mut x_map, mut x_ticks), mut pw) = match x_resolved {
-        Some(v) => v,
-        None => return Err(PlotError::Draw("x axis layout failed".to_string())),
-    };
-
-    // Equal aspect: shrink one side of the (single) plot area.
-    if spec.equal_aspect && spec.panels.len() == 1 {
-        let (ym, _) = &y_resolved[0];
-        let (xspan, yspan) = (x_map.hi - x_map.lo, ym.hi - ym.lo);
-        if xspan > 0.0 && yspan > 0.0 {
-            let want = xspan / yspan;
-            let (pw_old, ph_old) = (pw, ph);
-            if pw / ph > want {
-                pw = (ph * want).round().max(min_area);
-            } else {
-                ph = (pw / want).round().max(min_area);
-            }
-            // Centre the shrunken figure rather than leave all the slack on one side.
-            left += ((pw_old - pw) / 2.0).round();
-            top += ((ph_old - ph) / 2.0).round();
-            y_shift = top - top_unshifted;
-            let x_spacing = 6.0 * f;
-            let lw = max_label_width(&s, &x_ticks, f)?;
-            let spacing = x_spacing.max(lw + 1.5 * f);
-            (x_map, x_ticks) = resolve_axis(spec.x_axis, x_ext, pw, spacing, spec.x_family);
-            y_resolved[0] = resolve_axis(
-                spec.panels[0].y_axis,
-                y_exts[0],
-                ph,
-                y_spacing,
-                spec.panels[0].y_family,
-            );
-        }
-    }
-
-    let panels: Vec<PanelLayout> = y_resolved
-        .into_iter()
-        .enumerate()
-        .map(|(i, (y, y_ticks))| {
-            let t = top + i as f64 * (ph + gap);
-            PanelLayout {
-                rect: PixelRect {
-                    left_px: left,
-                    top_px: t,
-                    right_px: left + pw,
-                    bottom_px: t + ph,
-                },
-                y,
-                y_ticks,
+                p.legend_entries.clone()
             }
         })
         .collect();
-
-    let mut frames: Vec<PanelFrame> = panels
+    if spec.panels[0].legend != LegendPosition::Hidden {
+        for mk in x_marks.iter().filter(|mk| !mk.label.is_empty()) {
+            entries[0].push(LegendEntry {
+                label: mk.label.clone(),
+                sample: Sample {
+                    line: Some((mk.color, mk.width_px, mk.style)),
+                    markers: Vec::new(),
+                },
+            });
+        }
+    }
+    let boxes: Vec<Option<(f64, f64)>> = entries
         .iter()
-        .map(|p| frame_of(p.rect, &x_map, &p.y))
-        .collect();
-
-    // One size for every panel's y label: the largest at which all of them fit.
-    let mut ylabel_fs = m.label_fs;
-    for panel in &spec.panels {
-        ylabel_fs = ylabel_fs.min(fit_font(&s, &panel.y_axis.label, m.label_fs, ph - 2.0)?);
-    }
-
-    // Draw each panel.
-    for (i, (panel, lay)) in spec.panels.iter().zip(&panels).enumerate() {
-        let rect = lay.rect;
-        if i == 0
-            && let Some(h) = &spec.heat
-        {
-            heatmap::draw_field(&mut s, h, &rect, &x_map, &lay.y)?;
-        } else {
-            draw_grid(&mut s, &rect, &x_map, &x_ticks, &lay.y, &lay.y_ticks)?;
-        }
-        let geoms: Vec<Geom> = panel
-            .layers
-            .iter()
-            .map(|l| build_geom(l, &rect, &x_map, &lay.y))
-            .collect();
-        for g in &geoms {
-            draw_geom(&mut s, g)?;
-        }
-        if i == 0
-            && let Some(h) = &spec.heat
-        {
-            heatmap::draw_marks(&mut s, h, &rect, &x_map, &lay.y, f)?;
-        }
-        draw_frame(&mut s, &rect)?;
-        draw_y_ticks(&mut s, &m, &rect, &lay.y, &lay.y_ticks)?;
-        if !panel.y_axis.label.is_empty() {
-            let fs = ylabel_fs;
-            let cy = (rect.top_px + rect.bottom_px) / 2.0;
-            let bx = rect.left_px - m.tick_len - m.tick_gap - max_yw - 0.5 * f - DESCENT * fs;
-            s.text_vertical(&panel.y_axis.label, fs, (bx, cy), TEXT)?;
-        }
-        draw_legend(
-            &mut s,
-            &m,
-            &rect,
-            panel.legend,
-            &panel.legend_entries,
-            &geoms,
-        )?;
-    }
-
-    // Shared x axis under the last panel.
-    if let Some(last) = panels.last() {
-        let rect = last.rect;
-        for t in &x_ticks {
-            let Some(x) = px_x(&rect, &x_map, t.value) else {
-                continue;
-            };
-            if x < rect.left_px - 0.01 || x > rect.right_px + 0.01 {
-                continue;
-            }
-            let len = if t.major {
-                m.tick_len
+        .map(|e| {
+            if e.is_empty() {
+                Ok(None)
             } else {
-                m.tick_len * 0.6
-            };
-            let col = x.min(rect.right_px - 0.5);
-            s.vline(col, rect.bottom_px, rect.bottom_px + len, FRAME)?;
-            if let Some(l) = &t.label {
-                s.text(l, f, (x, rect.bottom_px + xtick_base), Align::Center, TEXT)?;
+                legend_box(&m, e).map(Some)
             }
-        }
-        if !spec.x_axis.label.is_empty() {
-            let cx = (rect.left_px + rect.right_px) / 2.0;
-            let fs = fit_font(&s, &spec.x_axis.label, m.label_fs, w_img - 2.0 * m.pad)?;
-            s.text(
-                &spec.x_axis.label,
-                fs,
-                (cx, rect.bottom_px + xlabel_base),
-                Align::Center,
-                TEXT,
-            )?;
-        }
-    }
+        })
+        .collect::<Result<_, _>>()?;
 
-    if !canvas.title.is_empty()
-        && let Some(first) = panels.first()
-    {
-        let cx = ((first.rect.left_px + first.rect.right_px) / 2.0)
-            .max(m.pad + s.text_width(&canvas.title, title_fs)? / 2.0)
-            .min(w_img - m.pad - s.text_width(&canvas.title, title_fs)? / 2.0);
-        s.text(
-            &canvas.title,
-            title_fs,
-            (cx, m.pad + ASCENT * title_fs + y_shift),
-            Align::Center,
-            TEXT,
-        )?;
-    }
-
-    if let (Some(h), Some(first)) = (&spec.heat, panels.first()) {
-        let cb_ticks =
-            heatmap::colorbar_ticks(h, first.rect.bottom_px - first.rect.top_px, y_spacing);
-        let rect = PixelRect {
-            left_px: (first.rect.right_px + 0.9 * f).round(),
-            top_px: first.rect.top_px,
-            right_px: (first.rect.right_px + 2.0 * f).round(),
-            bottom_px: first.rect.bottom_px,
-        };
-        let cmap = AxisMap {
-            scale: Scale::Linear,
-            lo: -h.limit,
-            hi: h.limit,
-        };
-        heatmap::draw_colorbar(&mut s, h, &rect)?;
-        draw_frame(&mut s, &rect)?;
-        let mut lw: f64 = 0.0;
-        for t in &cb_ticks {
-            let Some(y) = px_y(&rect, &cmap, t.value) else {
+    // Lay out, see where the legends fit, and lay out again with room for those that go
+    // outside.
+    let mut reserve = 0.0;
+    let mut attempt = 0;
+    let (layout, geoms, legend_at) = loop {
+        attempt += 1;
+        let layout = lay_out(spec, &m, &x_ext, &y_exts, reserve)?;
+        let geoms: Vec<Vec<Geom>> = spec
+            .panels
+            .iter()
+            .enumerate()
+            .map(|(i, panel)| {
+                let rect = layout.rects[i];
+                let mut g: Vec<Geom> = panel
+                    .layers
+                    .iter()
+                    .map(|l| build_geom(l, &rect, &layout.x.map, &layout.ys[i].map))
+                    .collect();
+                g.extend(x_mark_geoms(&x_marks, &rect, &layout.x.map));
+                g
+            })
+            .collect();
+        let mut legend_at = Vec::with_capacity(spec.panels.len());
+        let mut outside_w: f64 = 0.0;
+        for (i, panel) in spec.panels.iter().enumerate() {
+            let Some((bw, bh)) = boxes[i] else {
+                legend_at.push(LegendAt::None);
                 continue;
             };
-            let row = y.min(rect.bottom_px - 0.5);
-            s.hline(rect.right_px, rect.right_px + m.tick_len, row, FRAME)?;
-            if let Some(l) = &t.label {
-                lw = lw.max(s.text_width(l, f)?);
-                s.text(
-                    l,
-                    f,
-                    (
-                        rect.right_px + m.tick_len + m.tick_gap,
-                        y + CAP_HEIGHT * f / 2.0,
-                    ),
-                    Align::Left,
-                    TEXT,
-                )?;
+            let at = place_legend(&m, &layout.rects[i], panel.legend, (bw, bh), &geoms[i]);
+            if at == LegendAt::Outside {
+                outside_w = outside_w.max(bw);
             }
+            legend_at.push(at);
         }
-        if !h.z_label.is_empty() {
-            let fs = fit_font(
-                &s,
-                h.z_label,
-                m.label_fs,
-                rect.bottom_px - rect.top_px - 2.0,
-            )?;
-            let bx = rect.right_px + m.tick_len + m.tick_gap + lw + 0.5 * f + ASCENT * fs;
-            s.text_vertical(
-                h.z_label,
-                fs,
-                (bx, (rect.top_px + rect.bottom_px) / 2.0),
-                TEXT,
-            )?;
+        let need = if outside_w > 0.0 {
+            (outside_w + m.pad).ceil()
+        } else {
+            0.0
+        };
+        if need > reserve && attempt < 3 {
+            reserve = need;
+            continue;
         }
-        frames.push(frame_of(
-            rect,
-            &AxisMap {
-                scale: Scale::Linear,
-                lo: 0.0,
-                hi: 1.0,
-            },
-            &cmap,
-        ));
-    }
+        break (layout, geoms, legend_at);
+    };
 
-    s.finish()?;
-    let rgb = raster.downsample();
-    let png = crate::encode::png_rgb(canvas.width_px, canvas.height_px, &rgb)?;
+    // Draw.
+    let mut raster = Raster::new(canvas.width_px, canvas.height_px)?;
+    let phys = raster.phys_size();
+    let mut frames = Vec::with_capacity(spec.panels.len() + 1);
+    {
+        let root: Area<'_> = BitMapBackend::with_buffer(&mut raster.buf, phys).into_drawing_area();
+        root.fill(&rgb(Rgb::WHITE)).map_err(draw_err)?;
+        draw_titles(&root, canvas, &m)?;
+        let n = spec.panels.len();
+        let ylabel_fs = {
+            let mut fs = m.label_fs;
+            for panel in &spec.panels {
+                fs = fs.min(fit_font(
+                    &panel.y_axis.label,
+                    m.label_fs,
+                    layout.plot_h - 2.0,
+                )?);
+            }
+            fs
+        };
+        for (i, panel) in spec.panels.iter().enumerate() {
+            let last = i + 1 == n;
+            let rect = layout.rects[i];
+            let area = panel_area(&root, &layout, i, last, canvas);
+            let mut chart = ChartBuilder::on(&area)
+                .margin_left(ph(layout.margin_left + layout.shrink.0))
+                .margin_right(ph(layout.margin_right + layout.shrink.0))
+                .y_label_area_size(ph(layout.ylabel_w))
+                .x_label_area_size(if last { ph(layout.xlabel_h) } else { 0 })
+                .build_cartesian_2d(layout.x.clone(), layout.ys[i].clone())
+                .map_err(draw_err)?;
+            if i == 0
+                && let Some(h) = &spec.heat
+            {
+                let img = heatmap::field_image(h, &rect, &layout.x.map, &layout.ys[i].map);
+                blit(&root, &rect, img)?;
+            }
+            let (xc, yc) = (layout.x.clone(), layout.ys[i].clone());
+            let fmt_x = move |v: &f64| xc.label(*v);
+            let fmt_y = move |v: &f64| yc.label(*v);
+            let label_style = surface::text_style(m.f, TEXT);
+            let desc_style = surface::text_style(ylabel_fs, TEXT);
+            let mut mesh = chart.configure_mesh();
+            mesh.label_style(label_style)
+                .axis_desc_style(desc_style)
+                .axis_style(ShapeStyle::from(&rgb(FRAME)).stroke_width(SS as u32))
+                .bold_line_style(ShapeStyle::from(&rgb(GRID_MAJOR)).stroke_width(SS as u32))
+                .light_line_style(ShapeStyle::from(&rgb(GRID_MINOR)).stroke_width(SS as u32))
+                .set_all_tick_mark_size(ph(m.tick_len))
+                .y_label_offset(ph(CENTRE_LIFT * m.f))
+                .x_label_formatter(&fmt_x)
+                .y_label_formatter(&fmt_y);
+            if spec.heat.is_some() {
+                mesh.disable_mesh();
+            }
+            if !panel.y_axis.label.is_empty() {
+                mesh.y_desc(panel.y_axis.label.clone());
+            }
+            if last && !spec.x_axis.label.is_empty() {
+                mesh.x_desc(spec.x_axis.label.clone());
+            }
+            mesh.draw().map_err(draw_err)?;
+            for g in &geoms[i] {
+                chart
+                    .draw_series(std::iter::once(GeomElement(g.clone())))
+                    .map_err(draw_err)?;
+            }
+            if i == 0
+                && let Some(h) = &spec.heat
+            {
+                heatmap::draw_marks(&root, h, &rect, &layout.x.map, &layout.ys[i].map, m.f)?;
+            }
+            draw_frame(&root, &rect)?;
+            match legend_at[i] {
+                LegendAt::None => {}
+                LegendAt::Inside(lx, ly) => {
+                    add_legend_rows(&mut chart, &m, &entries[i])?;
+                    let pos = SeriesLabelPosition::Coordinate(
+                        ph(lx) - ph(rect.left_px),
+                        ph(ly) - ph(rect.top_px),
+                    );
+                    draw_legend(&mut chart, &m, pos)?;
+                }
+                LegendAt::Outside => {
+                    // A chart of its own right of the plot area, holding only the legend.
+                    let la = root.clone().shrink(
+                        (ph(rect.right_px + m.pad), ph(rect.top_px)),
+                        (
+                            ph(f64::from(canvas.width_px) - rect.right_px - m.pad),
+                            ph(rect.bottom_px - rect.top_px),
+                        ),
+                    );
+                    let mut lc = ChartBuilder::on(&la)
+                        .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+                        .map_err(draw_err)?;
+                    add_legend_rows(&mut lc, &m, &entries[i])?;
+                    draw_legend(&mut lc, &m, SeriesLabelPosition::Coordinate(0, 0))?;
+                }
+            }
+            frames.push(frame_of(rect, &layout.x.map, &layout.ys[i].map));
+        }
+        if let Some(h) = &spec.heat {
+            frames.push(heatmap::draw_colorbar(
+                &root,
+                h,
+                &layout.rects[0],
+                &m_for_bar(&m),
+            )?);
+        }
+        root.present().map_err(draw_err)?;
+    }
+    let rgb_img = raster.downsample();
+    let png = crate::encode::png_rgb(canvas.width_px, canvas.height_px, &rgb_img)?;
     Ok(Rendered {
         png,
         width_px: canvas.width_px,
@@ -737,90 +691,452 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
     })
 }
 
-fn draw_grid(
-    s: &mut Surface<'_>,
-    rect: &PixelRect,
-    x_map: &AxisMap,
-    x_ticks: &[Tick],
-    y_map: &AxisMap,
-    y_ticks: &[Tick],
-) -> Result<(), PlotError> {
-    // Minor lines first so major ones win where they coincide.
-    for major in [false, true] {
-        let color = if major { GRID_MAJOR } else { GRID_MINOR };
-        for t in x_ticks.iter().filter(|t| t.major == major) {
-            if let Some(x) = px_x(rect, x_map, t.value)
-                && x > rect.left_px + 1.0
-                && x < rect.right_px - 1.0
-            {
-                s.vline(x, rect.top_px, rect.bottom_px, color)?;
-            }
+/// The sizes the colour bar needs from the figure's metrics.
+pub(crate) struct BarMetrics {
+    pub f: f64,
+    pub label_fs: f64,
+    pub tick_len: f64,
+    pub label_dist: f64,
+    pub pad: f64,
+}
+
+fn m_for_bar(m: &Metrics) -> BarMetrics {
+    BarMetrics {
+        f: m.f,
+        label_fs: m.label_fs,
+        tick_len: m.tick_len,
+        label_dist: m.label_dist,
+        pad: m.pad,
+    }
+}
+
+/// Width the colour bar and its labels take right of the plot area, logical px.
+pub(crate) fn colorbar_reserve(
+    h: &HeatSpec<'_>,
+    m: &BarMetrics,
+    len_px: f64,
+) -> Result<f64, PlotError> {
+    let t = heatmap::colorbar_ticks(h, len_px, 3.5 * m.f);
+    let lw = max_label_width(&t, m.f)?;
+    let label = if h.z_label.is_empty() {
+        0.0
+    } else {
+        0.5 * m.f + m.label_fs
+    };
+    Ok((heatmap::BAR_GAP_EM * m.f
+        + heatmap::BAR_WIDTH_EM * m.f
+        + m.label_dist
+        + lw
+        + label
+        + m.pad)
+        .ceil())
+}
+
+/// Title and subtitle, centred at the top.
+fn draw_titles(root: &Area<'_>, canvas: &Canvas, m: &Metrics) -> Result<(), PlotError> {
+    let w = f64::from(canvas.width_px);
+    let mut y = m.pad;
+    for (text, fs0) in [
+        (&canvas.title, m.title_fs),
+        (&canvas.subtitle, m.subtitle_fs),
+    ] {
+        if text.is_empty() {
+            continue;
         }
-        for t in y_ticks.iter().filter(|t| t.major == major) {
-            if let Some(y) = px_y(rect, y_map, t.value)
-                && y > rect.top_px + 1.0
-                && y < rect.bottom_px - 1.0
-            {
-                s.hline(rect.left_px, rect.right_px, y, color)?;
-            }
-        }
+        let fs = fit_font(text, fs0, w - 2.0 * m.pad)?;
+        let style = surface::text_style(fs, TEXT).pos(Pos::new(HPos::Center, VPos::Top));
+        root.draw_text(text, &style, (ph(w / 2.0), ph(y)))
+            .map_err(draw_err)?;
+        y += (fs0 * 1.3).round();
     }
     Ok(())
 }
 
-fn draw_frame(s: &mut Surface<'_>, r: &PixelRect) -> Result<(), PlotError> {
-    s.hline(r.left_px, r.right_px, r.top_px, FRAME)?;
-    s.hline(r.left_px, r.right_px, r.bottom_px - 1.0, FRAME)?;
-    s.vline(r.left_px, r.top_px, r.bottom_px, FRAME)?;
-    s.vline(r.right_px - 1.0, r.top_px, r.bottom_px, FRAME)
+/// Height of the title block, logical px.
+fn titles_h(canvas: &Canvas, m: &Metrics) -> f64 {
+    let mut h = m.pad;
+    if !canvas.title.is_empty() {
+        h += (m.title_fs * 1.3).round();
+    }
+    if !canvas.subtitle.is_empty() {
+        h += (m.subtitle_fs * 1.3).round();
+    }
+    if canvas.title.is_empty() && canvas.subtitle.is_empty() {
+        h += (0.4 * m.f).round();
+    } else {
+        h += (0.5 * m.f).round();
+    }
+    h
 }
 
-fn draw_y_ticks(
-    s: &mut Surface<'_>,
+/// The drawing area of panel `i`: its plot area plus the margins and label areas around it.
+fn panel_area<'b>(root: &Area<'b>, l: &Layout, i: usize, last: bool, canvas: &Canvas) -> Area<'b> {
+    let top = l.top + i as f64 * (l.plot_h + l.gap) + l.shrink.1;
+    let h = l.plot_h + if last { l.xlabel_h } else { 0.0 };
+    root.clone()
+        .shrink((0, ph(top)), (ph(f64::from(canvas.width_px)), ph(h)))
+}
+
+/// Computes the layout for a right margin reserve (legends outside).
+fn lay_out(
+    spec: &FigureSpec<'_>,
+    m: &Metrics,
+    x_ext: &Extent,
+    y_exts: &[Extent],
+    reserve: f64,
+) -> Result<Layout, PlotError> {
+    let canvas = spec.canvas;
+    let f = m.f;
+    let (w_img, h_img) = (f64::from(canvas.width_px), f64::from(canvas.height_px));
+    let top = titles_h(canvas, m);
+    // Tick labels two tick lengths below the axis, the axis label under them.
+    let xtick_h = m.label_dist + 0.8 * f;
+    let xlabel_h = if spec.x_axis.label.is_empty() {
+        (xtick_h + 0.3 * f).ceil()
+    } else {
+        (xtick_h + 0.45 * f + 1.05 * m.label_fs).ceil()
+    };
+    let bottom = (0.5 * m.pad).round();
+    let n = spec.panels.len() as f64;
+    let gap = if spec.panels.len() > 1 {
+        (0.9 * f).round()
+    } else {
+        0.0
+    };
+    let plot_h = ((h_img - top - xlabel_h - bottom - gap * (n - 1.0)) / n).floor();
+    let min_area = f64::from(crate::MIN_PLOT_AREA_PX);
+    let too_small = |aw: f64, ah: f64| PlotError::TooSmall {
+        width_px: canvas.width_px,
+        height_px: canvas.height_px,
+        area_width_px: aw.max(0.0),
+        area_height_px: ah.max(0.0),
+    };
+    if plot_h < min_area {
+        return Err(too_small(w_img - 2.0 * m.pad, plot_h));
+    }
+
+    // Y axes and the label area left of the plot areas.
+    let y_spacing = 3.5 * f;
+    let mut ys: Vec<AxisCoord> = spec
+        .panels
+        .iter()
+        .zip(y_exts)
+        .map(|(p, e)| resolve_axis(p.y_axis, *e, plot_h, y_spacing, p.y_family))
+        .collect();
+    let mut max_yw: f64 = 0.0;
+    for y in &ys {
+        max_yw = max_yw.max(max_label_width(&y.ticks, f)?);
+    }
+    let has_ylabel = spec.panels.iter().any(|p| !p.y_axis.label.is_empty());
+    // The rotated axis label sits at the outer edge of the label area; its capitals reach a
+    // little outside it, which the left margin holds.
+    let ylabel_w = (m.label_dist
+        + max_yw
+        + if has_ylabel {
+            0.5 * f + 0.75 * m.label_fs
+        } else {
+            0.0
+        })
+    .ceil();
+    let margin_left = (m.pad + if has_ylabel { 0.2 * m.label_fs } else { 0.0 }).ceil();
+
+    let bar = spec.heat.as_ref().map(|_| m_for_bar(m));
+    let mut margin_right = match (&spec.heat, &bar) {
+        (Some(h), Some(b)) => colorbar_reserve(h, b, plot_h)?,
+        _ => (m.pad + 0.3 * f).ceil(),
+    } + reserve;
+
+    // X axis (two passes: the last tick label may need a wider right margin).
+    let mut x = None;
+    let mut plot_w = 0.0;
+    for _pass in 0..2 {
+        plot_w = (w_img - margin_left - ylabel_w - margin_right).floor();
+        if plot_w < min_area {
+            return Err(too_small(plot_w, plot_h));
+        }
+        let mut spacing = 6.0 * f;
+        let mut res = resolve_axis(spec.x_axis, *x_ext, plot_w, spacing, spec.x_family);
+        let lw = max_label_width(&res.ticks, f)?;
+        if lw + 1.5 * f > spacing {
+            spacing = lw + 1.5 * f;
+            res = resolve_axis(spec.x_axis, *x_ext, plot_w, spacing, spec.x_family);
+        }
+        let left = margin_left + ylabel_w;
+        let rect = PixelRect {
+            left_px: left,
+            top_px: 0.0,
+            right_px: left + plot_w,
+            bottom_px: 1.0,
+        };
+        let mut overflow: f64 = 0.0;
+        for t in &res.ticks {
+            if let (Some(l), Some(px)) = (&t.label, px_x(&rect, &res.map, t.value)) {
+                let half = text_width(l, f)? / 2.0;
+                overflow = overflow.max(px + half - (w_img - 0.5 * m.pad));
+            }
+        }
+        x = Some(res);
+        if overflow <= 0.0 || spec.heat.is_some() {
+            break;
+        }
+        margin_right = (margin_right + overflow).ceil();
+    }
+    let Some(mut x) = x else {
+        return Err(PlotError::Draw("x axis layout failed".to_string()));
+    };
+
+    // Equal aspect: shrink one side of the (single) plot area, centred in the space it had.
+    let mut shrink = (0.0, 0.0);
+    let mut plot_h = plot_h;
+    if spec.equal_aspect && spec.panels.len() == 1 {
+        let (xspan, yspan) = (x.map.hi - x.map.lo, ys[0].map.hi - ys[0].map.lo);
+        if xspan > 0.0 && yspan > 0.0 {
+            let want = xspan / yspan;
+            if plot_w / plot_h > want {
+                let w = (plot_h * want).round().max(min_area);
+                shrink.0 = ((plot_w - w) / 2.0).floor();
+                plot_w -= 2.0 * shrink.0;
+            } else {
+                let h = (plot_w / want).round().max(min_area);
+                shrink.1 = ((plot_h - h) / 2.0).floor();
+                plot_h -= 2.0 * shrink.1;
+            }
+            let lw = max_label_width(&x.ticks, f)?;
+            x = resolve_axis(
+                spec.x_axis,
+                *x_ext,
+                plot_w,
+                (6.0 * f).max(lw + 1.5 * f),
+                spec.x_family,
+            );
+            ys[0] = resolve_axis(
+                spec.panels[0].y_axis,
+                y_exts[0],
+                plot_h,
+                y_spacing,
+                spec.panels[0].y_family,
+            );
+        }
+    }
+    let left = margin_left + ylabel_w + shrink.0;
+    let rects = (0..spec.panels.len())
+        .map(|i| {
+            let t = top + i as f64 * (plot_h + gap) + shrink.1;
+            PixelRect {
+                left_px: left,
+                top_px: t,
+                right_px: left + plot_w,
+                bottom_px: t + plot_h,
+            }
+        })
+        .collect();
+    Ok(Layout {
+        top,
+        plot_h,
+        gap,
+        margin_left,
+        ylabel_w,
+        margin_right,
+        xlabel_h,
+        shrink,
+        x,
+        ys,
+        rects,
+    })
+}
+
+/// Vertical lines of the x marks inside `rect`.
+fn x_mark_geoms(marks: &[XMark], rect: &PixelRect, xm: &AxisMap) -> Vec<Geom> {
+    marks
+        .iter()
+        .filter_map(|mk| {
+            let x = px_x(rect, xm, mk.x)?;
+            (x >= rect.left_px && x <= rect.right_px).then(|| Geom {
+                runs: vec![vec![(x, rect.bottom_px), (x, rect.top_px)]],
+                markers: Vec::new(),
+                color: mk.color,
+                width_px: mk.width_px,
+                style: mk.style,
+                shape: MarkerShape::Circle,
+                marker_size_px: 1.0,
+                halo: None,
+            })
+        })
+        .collect()
+}
+
+/// Where a legend of size `(bw, bh)` goes in `rect`.
+fn place_legend(
     m: &Metrics,
     rect: &PixelRect,
-    y_map: &AxisMap,
-    y_ticks: &[Tick],
-) -> Result<(), PlotError> {
-    for t in y_ticks {
-        let Some(y) = px_y(rect, y_map, t.value) else {
-            continue;
+    pos: LegendPosition,
+    (bw, bh): (f64, f64),
+    geoms: &[Geom],
+) -> LegendAt {
+    let inset = (0.6 * m.f).round();
+    let fits = bw + 2.0 * inset <= rect.right_px - rect.left_px
+        && bh + 2.0 * inset <= rect.bottom_px - rect.top_px;
+    let at = |p: LegendPosition| {
+        let (l, t) = match p {
+            LegendPosition::UpperLeft => (rect.left_px + inset, rect.top_px + inset),
+            LegendPosition::LowerRight => (rect.right_px - inset - bw, rect.bottom_px - inset - bh),
+            LegendPosition::LowerLeft => (rect.left_px + inset, rect.bottom_px - inset - bh),
+            _ => (rect.right_px - inset - bw, rect.top_px + inset),
         };
-        if y < rect.top_px - 0.01 || y > rect.bottom_px + 0.01 {
-            continue;
+        (l.round(), t.round())
+    };
+    let boxed = |(l, t): (f64, f64)| PixelRect {
+        left_px: l,
+        top_px: t,
+        right_px: l + bw,
+        bottom_px: t + bh,
+    };
+    match pos {
+        LegendPosition::Hidden => LegendAt::None,
+        LegendPosition::Outside => LegendAt::Outside,
+        LegendPosition::Auto => {
+            if !fits {
+                return LegendAt::Outside;
+            }
+            let order = [
+                LegendPosition::UpperRight,
+                LegendPosition::UpperLeft,
+                LegendPosition::LowerRight,
+                LegendPosition::LowerLeft,
+            ];
+            order
+                .iter()
+                .map(|&p| at(p))
+                .find(|&c| coverage(&boxed(c), geoms) == 0)
+                .map_or(LegendAt::Outside, |(l, t)| LegendAt::Inside(l, t))
         }
-        let len = if t.major {
-            m.tick_len
-        } else {
-            m.tick_len * 0.6
-        };
-        let row = y.min(rect.bottom_px - 0.5);
-        s.hline(rect.left_px - len, rect.left_px, row, FRAME)?;
-        if let Some(l) = &t.label {
-            s.text(
-                l,
-                m.f,
-                (
-                    rect.left_px - m.tick_len - m.tick_gap,
-                    y + CAP_HEIGHT * m.f / 2.0,
-                ),
-                Align::Right,
-                TEXT,
-            )?;
+        corner => {
+            if fits {
+                let (l, t) = at(corner);
+                LegendAt::Inside(l, t)
+            } else {
+                LegendAt::Outside
+            }
         }
+    }
+}
+
+/// Registers the legend rows with a chart as label-only series (plotters' legend lists the
+/// series annotations in order).
+fn add_legend_rows<'a, 'b, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
+    chart: &mut plotters::chart::ChartContext<'a, BitMapBackend<'b>, CT>,
+    m: &Metrics,
+    entries: &[LegendEntry],
+) -> Result<(), PlotError>
+where
+    'b: 'a,
+{
+    let (sample_w, font_px) = (m.sample_w(), m.legend_fs);
+    for e in entries {
+        let sample = e.sample.clone();
+        chart
+            .draw_series(std::iter::empty::<GeomElement>())
+            .map_err(draw_err)?
+            .label(e.label.clone())
+            .legend(move |at| SampleElement {
+                at,
+                sample: sample.clone(),
+                width_px: sample_w,
+                font_px,
+            });
     }
     Ok(())
 }
 
-/// A layer in pixel space, clipped to its plot area.
-struct Geom {
-    runs: Vec<Vec<(f64, f64)>>,
-    markers: Vec<((f64, f64), bool)>,
-    color: Rgb,
-    width_px: f64,
-    style: LineStyle,
-    shape: MarkerShape,
-    marker_size_px: f64,
+/// Draws a chart's legend at `pos` (relative to its plot area), white with a grey border.
+fn draw_legend<'a, 'b, CT: plotters::coord::CoordTranslate>(
+    chart: &mut plotters::chart::ChartContext<'a, BitMapBackend<'b>, CT>,
+    m: &Metrics,
+    pos: SeriesLabelPosition,
+) -> Result<(), PlotError>
+where
+    'b: 'a,
+{
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .margin(ph(m.legend_margin()))
+        .legend_area_size(ph(m.sample_w() + m.sample_gap()))
+        .label_font(surface::text_style(m.legend_fs, TEXT))
+        .background_style(rgb(Rgb::WHITE).filled())
+        .border_style(ShapeStyle::from(&rgb(LEGEND_BORDER)).stroke_width(SS as u32))
+        .draw()
+        .map_err(draw_err)
+}
+
+/// A 1 px frame just outside `rect` (plotters draws axis lines on the label-area side only).
+pub(crate) fn draw_frame(root: &Area<'_>, r: &PixelRect) -> Result<(), PlotError> {
+    let (l, t, rr, b) = (ph(r.left_px), ph(r.top_px), ph(r.right_px), ph(r.bottom_px));
+    let k = SS as i32;
+    let style = rgb(FRAME).filled();
+    for [a, c] in [
+        [(l - k, t - k), (rr + k, t)],
+        [(l - k, b), (rr + k, b + k)],
+        [(l - k, t), (l, b)],
+        [(rr, t), (rr + k, b)],
+    ] {
+        root.draw(&Rectangle::new([a, c], style))
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// Copies a supersampled RGB image over `rect` (plotters' bitmap element).
+pub(crate) fn blit(root: &Area<'_>, rect: &PixelRect, img: Vec<u8>) -> Result<(), PlotError> {
+    let (x0, y0) = (ph(rect.left_px), ph(rect.top_px));
+    let (w, h) = (
+        (ph(rect.right_px) - x0).max(0) as u32,
+        (ph(rect.bottom_px) - y0).max(0) as u32,
+    );
+    if w == 0 || h == 0 {
+        return Ok(());
+    }
+    let el = BitMapElement::with_owned_buffer((x0, y0), (w, h), img)
+        .ok_or_else(|| PlotError::Draw("image buffer too short".to_string()))?;
+    root.draw(&el).map_err(draw_err)
+}
+
+/// A colour field over `rect` at the raster's resolution: `color_at(x, y)` is called once per
+/// logical pixel centre (plot areas have whole-pixel edges, so each covers a full
+/// supersampled block).
+pub(crate) fn field(rect: &PixelRect, mut color_at: impl FnMut(f64, f64) -> Rgb) -> Vec<u8> {
+    let (x0, y0, x1, y1) = (
+        ph(rect.left_px),
+        ph(rect.top_px),
+        ph(rect.right_px),
+        ph(rect.bottom_px),
+    );
+    if x1 <= x0 || y1 <= y0 {
+        return Vec::new();
+    }
+    let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
+    let mut img = Vec::with_capacity(w * h * 3);
+    let mut row: Vec<u8> = Vec::with_capacity(w * 3);
+    let mut row_y = f64::NAN;
+    for py in y0..y1 {
+        let ly = logical_center(py);
+        if ly != row_y {
+            row.clear();
+            let mut last: Option<(f64, Rgb)> = None;
+            for px in x0..x1 {
+                let lx = logical_center(px);
+                let c = match last {
+                    Some((x, c)) if x == lx => c,
+                    _ => color_at(lx, ly),
+                };
+                last = Some((lx, c));
+                row.extend_from_slice(&[c.0, c.1, c.2]);
+            }
+            row_y = ly;
+        }
+        img.extend_from_slice(&row);
+    }
+    img
 }
 
 /// Liang–Barsky clip of segment `a`-`b` to `r`; returns the endpoints bit-exactly when they
@@ -1005,6 +1321,7 @@ fn build_geom(layer: &Layer<'_>, rect: &PixelRect, xm: &AxisMap, ym: &AxisMap) -
                 style: c.style,
                 shape: mk.shape,
                 marker_size_px: mk.size_px,
+                halo: None,
             }
         }
         Layer::Points(ps) => {
@@ -1024,199 +1341,9 @@ fn build_geom(layer: &Layer<'_>, rect: &PixelRect, xm: &AxisMap, ym: &AxisMap) -
                 style: LineStyle::None,
                 shape: ps.shape,
                 marker_size_px: ps.size_px,
+                halo: None,
             }
         }
-    }
-}
-
-/// Splits a polyline into the "on" pieces of a dash pattern.
-fn dash(run: &[(f64, f64)], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> {
-    let mut out = Vec::new();
-    let Some(&first) = run.first() else {
-        return out;
-    };
-    let mut in_on = true;
-    let mut remaining = on;
-    let mut cur = vec![first];
-    for s in run.windows(2) {
-        let (a, b) = (s[0], s[1]);
-        let len = (b.0 - a.0).hypot(b.1 - a.1);
-        let mut t = 0.0;
-        while len - t > remaining {
-            t += remaining;
-            let q = (a.0 + (b.0 - a.0) * t / len, a.1 + (b.1 - a.1) * t / len);
-            if in_on {
-                cur.push(q);
-                out.push(std::mem::take(&mut cur));
-            } else {
-                cur = vec![q];
-            }
-            in_on = !in_on;
-            remaining = if in_on { on } else { off };
-            if out.len() > 200_000 {
-                return out;
-            }
-        }
-        remaining -= len - t;
-        if in_on {
-            cur.push(b);
-        }
-    }
-    if in_on && cur.len() >= 2 {
-        out.push(cur);
-    }
-    out
-}
-
-fn stroke_styled(
-    s: &mut Surface<'_>,
-    run: &[(f64, f64)],
-    width_px: f64,
-    style: LineStyle,
-    color: Rgb,
-) -> Result<(), PlotError> {
-    let k = (width_px / 1.5).max(1.0);
-    match style {
-        LineStyle::None => Ok(()),
-        LineStyle::Solid => s.stroke_polyline(run, width_px, color),
-        LineStyle::Dashed => {
-            for piece in dash(run, 7.0 * k, 4.0 * k) {
-                s.stroke_polyline(&piece, width_px, color)?;
-            }
-            Ok(())
-        }
-        LineStyle::Dotted => {
-            for piece in dash(run, 0.6, 2.2 * k + 1.2) {
-                s.stroke_polyline(&piece, width_px, color)?;
-            }
-            Ok(())
-        }
-    }
-}
-
-fn draw_geom(s: &mut Surface<'_>, g: &Geom) -> Result<(), PlotError> {
-    for run in &g.runs {
-        stroke_styled(s, run, g.width_px, g.style, g.color)?;
-    }
-    let marker = |filled| Marker {
-        shape: g.shape,
-        size_px: g.marker_size_px,
-        filled,
-    };
-    for &(p, filled) in &g.markers {
-        draw_marker(s, p, marker(filled), g.color)?;
-    }
-    Ok(())
-}
-
-/// Draws one marker centred at `c`.
-pub(crate) fn draw_marker(
-    s: &mut Surface<'_>,
-    c: (f64, f64),
-    m: Marker,
-    color: Rgb,
-) -> Result<(), PlotError> {
-    marker_impl(s, c, m, color, 0.0)
-}
-
-/// Draws a marker over a slightly larger copy of itself in `halo`, so it stays visible on
-/// any background.
-pub(crate) fn draw_marker_halo(
-    s: &mut Surface<'_>,
-    c: (f64, f64),
-    m: Marker,
-    color: Rgb,
-    halo: Rgb,
-) -> Result<(), PlotError> {
-    marker_impl(s, c, m, halo, 2.5)?;
-    marker_impl(s, c, m, color, 0.0)
-}
-
-/// A marker whose outline is grown by `extra_px` (strokes wider, fills larger).
-fn marker_impl(
-    s: &mut Surface<'_>,
-    c: (f64, f64),
-    m: Marker,
-    color: Rgb,
-    extra_px: f64,
-) -> Result<(), PlotError> {
-    let grow = extra_px / 2.0;
-    let r = m.size_px / 2.0;
-    let sw = (m.size_px / 6.5).clamp(1.1, 3.0);
-    let poly = |pts: &[(f64, f64)], scale: f64| -> Vec<(f64, f64)> {
-        pts.iter()
-            .map(|&(x, y)| (c.0 + x * scale, c.1 + y * scale))
-            .collect()
-    };
-    let shape_pts: Vec<(f64, f64)> = match m.shape {
-        MarkerShape::Circle => {
-            return if m.filled {
-                s.fill_circle(c, r + grow, color)
-            } else {
-                s.stroke_circle(c, r - sw / 2.0, sw + extra_px, color)
-            };
-        }
-        MarkerShape::Cross | MarkerShape::Plus => {
-            let w = if m.filled { sw * 1.6 } else { sw } + extra_px;
-            let a = if m.shape == MarkerShape::Cross {
-                r * 0.8
-            } else {
-                r
-            } + grow * 0.5;
-            let (d1, d2) = if m.shape == MarkerShape::Cross {
-                ([(-a, -a), (a, a)], [(-a, a), (a, -a)])
-            } else {
-                ([(-a, 0.0), (a, 0.0)], [(0.0, -a), (0.0, a)])
-            };
-            s.stroke_polyline(&poly(&d1, 1.0), w, color)?;
-            return s.stroke_polyline(&poly(&d2, 1.0), w, color);
-        }
-        MarkerShape::Square => {
-            let h = r * 0.88;
-            vec![(-h, -h), (h, -h), (h, h), (-h, h)]
-        }
-        MarkerShape::Diamond => {
-            let h = r * 1.2;
-            vec![(0.0, -h), (h * 0.8, 0.0), (0.0, h), (-h * 0.8, 0.0)]
-        }
-        MarkerShape::TriangleUp | MarkerShape::TriangleDown => {
-            let rr = r * 1.25;
-            let k = if m.shape == MarkerShape::TriangleUp {
-                1.0
-            } else {
-                -1.0
-            };
-            let c30 = 3f64.sqrt() / 2.0;
-            vec![
-                (0.0, -rr * k),
-                (rr * c30, rr * 0.5 * k),
-                (-rr * c30, rr * 0.5 * k),
-            ]
-        }
-    };
-    let rmax = shape_pts
-        .iter()
-        .map(|p| p.0.hypot(p.1))
-        .fold(0.0_f64, f64::max);
-    if m.filled {
-        let k = if rmax > 0.0 {
-            (rmax + grow) / rmax
-        } else {
-            1.0
-        };
-        s.fill_polygon(&poly(&shape_pts, k), color)
-    } else {
-        // Inset so the outline's outer edge matches the filled shape.
-        let k = if rmax > 0.0 {
-            ((rmax - sw / 2.0) / rmax).max(0.2)
-        } else {
-            1.0
-        };
-        let mut pts = poly(&shape_pts, k);
-        if let Some(&first) = pts.first() {
-            pts.push(first);
-        }
-        s.stroke_polyline(&pts, sw + extra_px, color)
     }
 }
 
@@ -1240,138 +1367,6 @@ fn coverage(r: &PixelRect, geoms: &[Geom]) -> usize {
         n += g.markers.iter().filter(|(p, _)| inside(*p, &grown)).count();
     }
     n
-}
-
-fn draw_legend(
-    s: &mut Surface<'_>,
-    m: &Metrics,
-    rect: &PixelRect,
-    pos: LegendPosition,
-    entries: &[LegendEntry],
-    geoms: &[Geom],
-) -> Result<(), PlotError> {
-    if entries.is_empty() || pos == LegendPosition::Hidden {
-        return Ok(());
-    }
-    let fs = m.legend_fs;
-    let pad_in = (0.5 * m.f).round();
-    let sample_w = (2.3 * m.f).round();
-    let row_h = (1.45 * fs).round();
-    let mut label_w: f64 = 0.0;
-    for e in entries {
-        label_w = label_w.max(s.text_width(&e.label, fs)?);
-    }
-    let box_w = (pad_in * 2.0 + sample_w + 0.5 * m.f + label_w).ceil();
-    let box_h = (pad_in * 1.2 + row_h * entries.len() as f64).ceil();
-    let inset = (0.6 * m.f).round();
-    if box_w + 2.0 * inset > rect.right_px - rect.left_px
-        || box_h + 2.0 * inset > rect.bottom_px - rect.top_px
-    {
-        // The plot area is too small to hold its legend without hiding the data entirely.
-        return Ok(());
-    }
-    let at = |p: LegendPosition| {
-        let (l, t) = match p {
-            LegendPosition::UpperLeft => (rect.left_px + inset, rect.top_px + inset),
-            LegendPosition::LowerRight => (
-                rect.right_px - inset - box_w,
-                rect.bottom_px - inset - box_h,
-            ),
-            LegendPosition::LowerLeft => (rect.left_px + inset, rect.bottom_px - inset - box_h),
-            _ => (rect.right_px - inset - box_w, rect.top_px + inset),
-        };
-        PixelRect {
-            left_px: l,
-            top_px: t,
-            right_px: l + box_w,
-            bottom_px: t + box_h,
-        }
-    };
-    let chosen = if pos == LegendPosition::Auto {
-        let order = [
-            LegendPosition::UpperRight,
-            LegendPosition::UpperLeft,
-            LegendPosition::LowerRight,
-            LegendPosition::LowerLeft,
-        ];
-        let mut best = (usize::MAX, LegendPosition::UpperRight);
-        for p in order {
-            let c = coverage(&at(p), geoms);
-            if c < best.0 {
-                best = (c, p);
-            }
-        }
-        best.1
-    } else {
-        pos
-    };
-    let b = at(chosen);
-    s.fill_rect((b.left_px, b.top_px), (b.right_px, b.bottom_px), Rgb::WHITE)?;
-    s.hline(b.left_px, b.right_px, b.top_px, LEGEND_BORDER)?;
-    s.hline(b.left_px, b.right_px, b.bottom_px - 1.0, LEGEND_BORDER)?;
-    s.vline(b.left_px, b.top_px, b.bottom_px, LEGEND_BORDER)?;
-    s.vline(b.right_px - 1.0, b.top_px, b.bottom_px, LEGEND_BORDER)?;
-    for (i, e) in entries.iter().enumerate() {
-        let yc = b.top_px + pad_in * 0.6 + row_h * (i as f64 + 0.5);
-        let x0 = b.left_px + pad_in;
-        if let Some((color, width, style)) = e.line {
-            let run = [(x0, yc), (x0 + sample_w, yc)];
-            stroke_styled(s, &run, width, style, color)?;
-        }
-        if let Some((mk, color)) = e.marker {
-            let mk = Marker {
-                size_px: mk.size_px.min(row_h - 2.0),
-                ..mk
-            };
-            draw_marker(s, (x0 + sample_w / 2.0, yc), mk, color)?;
-        }
-        s.text(
-            &e.label,
-            fs,
-            (x0 + sample_w + 0.5 * m.f, yc + CAP_HEIGHT * fs / 2.0),
-            Align::Left,
-            TEXT,
-        )?;
-    }
-    Ok(())
-}
-
-/// Paints a colour field over `rect`, calling `color_at(x, y)` once per logical pixel centre
-/// (plot areas have whole-pixel edges, so each covers a full supersampled block) and blitting
-/// the result.
-pub(crate) fn fill_field(
-    s: &mut Surface<'_>,
-    rect: &PixelRect,
-    mut color_at: impl FnMut(f64, f64) -> Rgb,
-) -> Result<(), PlotError> {
-    let (x0, y0, x1, y1) =
-        s.phys_rect((rect.left_px, rect.top_px), (rect.right_px, rect.bottom_px));
-    if x1 <= x0 || y1 <= y0 {
-        return Ok(());
-    }
-    let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
-    let mut img = Vec::with_capacity(w * h * 3);
-    let mut row: Vec<u8> = Vec::with_capacity(w * 3);
-    let mut row_y = f64::NAN;
-    for py in y0..y1 {
-        let ly = logical_center(py);
-        if ly != row_y {
-            row.clear();
-            let mut last: Option<(f64, Rgb)> = None;
-            for px in x0..x1 {
-                let lx = logical_center(px);
-                let c = match last {
-                    Some((x, c)) if x == lx => c,
-                    _ => color_at(lx, ly),
-                };
-                last = Some((lx, c));
-                row.extend_from_slice(&[c.0, c.1, c.2]);
-            }
-            row_y = ly;
-        }
-        img.extend_from_slice(&row);
-    }
-    s.blit_phys((x0, y0), (w as u32, h as u32), &img)
 }
 
 #[cfg(test)]
@@ -1401,18 +1396,6 @@ mod tests {
         };
         assert!((a.0 - 0.0).abs() < 1e-12 && (b.0 - 10.0).abs() < 1e-12);
         assert_eq!(clip((-5.0, -1.0), (15.0, -1.0), &rect()), None);
-    }
-
-    #[test]
-    fn dash_pieces_have_the_pattern_lengths() {
-        let run = [(0.0, 0.0), (100.0, 0.0)];
-        let pieces = dash(&run, 7.0, 3.0);
-        assert_eq!(pieces.len(), 10);
-        for p in &pieces {
-            let len = p.last().map_or(0.0, |e| e.0) - p[0].0;
-            assert!((len - 7.0).abs() < 1e-9, "{len}");
-        }
-        assert!((pieces[1][0].0 - 10.0).abs() < 1e-9);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Scatter plots of run outcomes: groups with their own marker shape, filled or hollow per
 //! point (e.g. hazardous / not), with boundary polylines drawn on top.
 
+use crate::elements::Sample;
 use crate::figure::Rendered;
 use crate::render::{self, FigureSpec, Layer, LegendEntry, PanelSpec, PointSet};
 use crate::ticks::StepFamily;
@@ -66,16 +67,15 @@ pub struct ScatterPlot {
     pub groups: Vec<ScatterGroup>,
     /// Polylines drawn over the markers (e.g. a fitted hazard boundary); black unless coloured.
     pub boundaries: Vec<Series>,
-    /// Legend text explaining filled markers (e.g. `"Hazardous"`); empty for none.
+    /// What filled markers mean (e.g. `"Hazardous"`), listed as the legend row
+    /// `filled: Hazardous`; empty for none.
     pub filled_label: String,
-    /// Legend text explaining hollow markers (e.g. `"Not hazardous"`); empty for none.
+    /// What hollow markers mean (e.g. `"Not hazardous"`), listed as `hollow: ...`; empty for
+    /// none.
     pub hollow_label: String,
     /// Legend placement.
     pub legend: LegendPosition,
 }
-
-/// Grey used for the filled/hollow key, which applies to every group.
-const KEY_COLOR: Rgb = Rgb(0x50, 0x50, 0x50);
 
 impl ScatterPlot {
     /// Renders the plot; `panels[0]` is its plot area.
@@ -96,19 +96,24 @@ impl ScatterPlot {
             };
             let color = g.color.unwrap_or_else(|| palette_color(i));
             if !g.name.is_empty() {
-                // Show the shape filled only when every point of the group is filled.
-                let filled = !g.points.is_empty() && g.points.iter().all(|p| p.filled);
-                entries.push(LegendEntry {
-                    label: g.name.clone(),
-                    line: None,
-                    marker: Some((
+                // The group's shape filled and hollow side by side: the entry names the group
+                // whatever its points' state, so no marker stands for two things.
+                let mk = |filled| {
+                    (
                         Marker {
                             shape: g.shape,
                             size_px: g.size_px,
                             filled,
                         },
                         color,
-                    )),
+                    )
+                };
+                entries.push(LegendEntry {
+                    label: g.name.clone(),
+                    sample: Sample {
+                        line: None,
+                        markers: vec![mk(true), mk(false)],
+                    },
                 });
             }
             layers.push(Layer::Points(PointSet {
@@ -123,19 +128,15 @@ impl ScatterPlot {
             crate::line::series_layers("boundary ", &self.boundaries, |_| Rgb::BLACK);
         layers.extend(lines);
         entries.extend(line_entries);
-        for (label, filled) in [(&self.filled_label, true), (&self.hollow_label, false)] {
+        // The fill key applies to every group: text rows, no marker of their own.
+        for (label, state) in [
+            (&self.filled_label, "filled"),
+            (&self.hollow_label, "hollow"),
+        ] {
             if !label.is_empty() {
                 entries.push(LegendEntry {
-                    label: label.clone(),
-                    line: None,
-                    marker: Some((
-                        Marker {
-                            shape: MarkerShape::Circle,
-                            size_px: 9.0,
-                            filled,
-                        },
-                        KEY_COLOR,
-                    )),
+                    label: format!("{state}: {label}"),
+                    sample: Sample::none(),
                 });
             }
         }
@@ -153,6 +154,7 @@ impl ScatterPlot {
             }],
             heat: None,
             equal_aspect: false,
+            x_marks: &[],
         };
         render::render(&spec)
     }

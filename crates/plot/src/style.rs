@@ -166,11 +166,11 @@ impl Marker {
     }
 }
 
-/// Where a legend box goes inside its plot area.
+/// Where a legend box goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
-    /// The corner covering the fewest data points (ties: upper right, upper left, lower right,
-    /// lower left).
+    /// Inside the plot area, in the first corner it covers no drawn data in (upper right,
+    /// upper left, lower right, lower left); outside at the right when every corner would.
     #[default]
     Auto,
     /// Upper right corner.
@@ -181,6 +181,9 @@ pub enum LegendPosition {
     LowerRight,
     /// Lower left corner.
     LowerLeft,
+    /// Right of the plot area, outside it: never covers data (the plot area narrows to make
+    /// room; stacked panels all narrow alike, so they keep one x axis).
+    Outside,
     /// No legend.
     Hidden,
 }

@@ -1,18 +1,24 @@
-//! Drawing surface: a plotters `BitMapBackend` over an in-memory RGB buffer, rendered at
-//! [`SUPERSAMPLE`] x the logical size and box-filtered down, so lines, markers and text come out
-//! anti-aliased. All coordinates here are logical pixels (f64, origin top left).
+//! The raster under every figure and the drawing primitives plotters lacks.
+//!
+//! Figures are drawn by plotters' chart layer into an in-memory RGB buffer at [`SUPERSAMPLE`] x
+//! the logical size and box-filtered down, so that lines, markers and text come out
+//! anti-aliased (plotters' bitmap rasterizer does not anti-alias lines). [`Pen`] strokes
+//! polylines with round joins (plotters polygonizes a wide path into one polygon, which leaves
+//! holes where a noisy series crosses itself) and draws the marker shapes; it works on any
+//! plotters backend, in logical pixels.
 
 use std::sync::OnceLock;
 
-use plotters::prelude::{BitMapBackend, DrawingBackend};
-use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{FontDesc, FontFamily, FontStyle, FontTransform, RGBColor, ShapeStyle};
+use plotters::prelude::DrawingBackend;
+use plotters::style::{FontDesc, FontFamily, FontStyle, RGBColor, ShapeStyle, TextStyle};
+use plotters_backend::DrawingErrorKind;
 
 use crate::{PlotError, Rgb};
 
 /// Linear supersampling factor of the raster.
 pub(crate) const SUPERSAMPLE: u32 = 2;
-const SS: f64 = SUPERSAMPLE as f64;
+/// [`SUPERSAMPLE`] as a float: physical pixels per logical pixel.
+pub(crate) const SS: f64 = SUPERSAMPLE as f64;
 
 /// The name the bundled font is registered under: unique, so the application's own plotters
 /// fonts (if any) are neither used nor replaced.
@@ -22,7 +28,7 @@ const FAMILY: &str = "wakesim-plot-dejavu-sans";
 static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font once per process.
-fn ensure_font() -> Result<(), PlotError> {
+pub(crate) fn ensure_font() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
@@ -33,27 +39,41 @@ fn ensure_font() -> Result<(), PlotError> {
 /// Height above the baseline of capital letters, as a fraction of the font size (DejaVu Sans:
 /// cap height 1493 of 2384 units of ascent+descent, which is what ab_glyph scales to the size).
 pub(crate) const CAP_HEIGHT: f64 = 0.626;
-/// Depth of descenders below the baseline, as a fraction of the font size (483 / 2384).
-pub(crate) const DESCENT: f64 = 0.203;
 
-/// Horizontal text alignment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Align {
-    Left,
-    Center,
-    Right,
+/// The bundled font at `size_px` logical pixels, as plotters draws it on the raster.
+pub(crate) fn font(size_px: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::Name(FAMILY), size_px * SS, FontStyle::Normal)
 }
 
-fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+/// Text style of the bundled font in `color`.
+pub(crate) fn text_style(size_px: f64, color: Rgb) -> TextStyle<'static> {
+    font(size_px).color(&rgb(color))
+}
+
+/// Advance width of `text` at `size_px`, logical pixels.
+pub(crate) fn text_width(text: &str, size_px: f64) -> Result<f64, PlotError> {
+    if text.is_empty() {
+        return Ok(0.0);
+    }
+    let (w, _) = font(size_px).box_size(text).map_err(draw_err)?;
+    Ok(f64::from(w) / SS)
+}
+
+/// How far above its anchor plotters' ab_glyph renderer draws vertically centred text, as a
+/// fraction of the font size: it centres the layout box (size / 1.24 high) whose top is half a
+/// size above the baseline, so the middle of the capitals sits this much too high.
+pub(crate) const CENTRE_LIFT: f64 = 0.5 / 1.24 - 0.5 + CAP_HEIGHT / 2.0;
+
+pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Draw(e.to_string())
 }
 
-fn rgb(c: Rgb) -> RGBColor {
+pub(crate) fn rgb(c: Rgb) -> RGBColor {
     RGBColor(c.0, c.1, c.2)
 }
 
 /// Physical pixel index of a logical coordinate.
-fn p(v: f64) -> i32 {
+pub(crate) fn p(v: f64) -> i32 {
     (v * SS).round() as i32
 }
 
@@ -78,13 +98,9 @@ impl Raster {
         })
     }
 
-    /// Opens a drawing surface over the raster.
-    pub fn surface(&mut self) -> Surface<'_> {
-        let size = (self.width_px * SUPERSAMPLE, self.height_px * SUPERSAMPLE);
-        Surface {
-            be: BitMapBackend::with_buffer(&mut self.buf, size),
-            phys_size: size,
-        }
+    /// Size of the supersampled buffer, physical pixels.
+    pub fn phys_size(&self) -> (u32, u32) {
+        (self.width_px * SUPERSAMPLE, self.height_px * SUPERSAMPLE)
     }
 
     /// The logical-resolution RGB image (box filter over each supersampled block).
@@ -112,110 +128,22 @@ impl Raster {
     }
 }
 
-/// Drawing operations in logical pixels on top of the plotters backend.
-pub(crate) struct Surface<'a> {
-    be: BitMapBackend<'a>,
-    phys_size: (u32, u32),
+/// Result of a backend drawing call.
+pub(crate) type DrawResult<DB> = Result<(), DrawingErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Drawing operations in logical pixels on a plotters backend whose pixels are physical.
+pub(crate) struct Pen<'a, DB: DrawingBackend> {
+    pub be: &'a mut DB,
 }
 
-impl Surface<'_> {
-    fn font(size_px: f64) -> FontDesc<'static> {
-        FontDesc::new(FontFamily::Name(FAMILY), size_px * SS, FontStyle::Normal)
-    }
-
-    /// Advance width of `text` at `size_px`, in logical pixels.
-    pub fn text_width(&self, text: &str, size_px: f64) -> Result<f64, PlotError> {
-        if text.is_empty() {
-            return Ok(0.0);
-        }
-        let (w, _) = Self::font(size_px).box_size(text).map_err(draw_err)?;
-        Ok(f64::from(w) / SS)
-    }
-
-    /// Horizontal text with its baseline at `baseline_y`, aligned at `x`.
-    pub fn text(
-        &mut self,
-        text: &str,
-        size_px: f64,
-        (x, baseline_y): (f64, f64),
-        align: Align,
-        color: Rgb,
-    ) -> Result<(), PlotError> {
-        if text.is_empty() {
-            return Ok(());
-        }
-        let w = self.text_width(text, size_px)?;
-        let x0 = match align {
-            Align::Left => x,
-            Align::Center => x - w / 2.0,
-            Align::Right => x - w,
-        };
-        // plotters' ab_glyph renderer puts the baseline half a font size below the anchor.
-        let style = Self::font(size_px)
-            .color(&rgb(color))
-            .pos(Pos::new(HPos::Left, VPos::Top));
-        self.be
-            .draw_text(text, &style, (p(x0), p(baseline_y - size_px / 2.0)))
-            .map_err(draw_err)
-    }
-
-    /// Text rotated to read bottom-to-top, baseline on the column `baseline_x`, centred on
-    /// `center_y` (y-axis and colour bar labels).
-    pub fn text_vertical(
-        &mut self,
-        text: &str,
-        size_px: f64,
-        (baseline_x, center_y): (f64, f64),
-        color: Rgb,
-    ) -> Result<(), PlotError> {
-        if text.is_empty() {
-            return Ok(());
-        }
-        let w = self.text_width(text, size_px)?;
-        let style = Self::font(size_px)
-            .transform(FontTransform::Rotate270)
-            .color(&rgb(color))
-            .pos(Pos::new(HPos::Left, VPos::Top));
-        self.be
-            .draw_text(
-                text,
-                &style,
-                (p(baseline_x - size_px / 2.0), p(center_y + w / 2.0)),
-            )
-            .map_err(draw_err)
-    }
-
-    /// Opaque axis-aligned rectangle covering `x0..x1` x `y0..y1`.
-    pub fn fill_rect(
-        &mut self,
-        (x0, y0): (f64, f64),
-        (x1, y1): (f64, f64),
-        color: Rgb,
-    ) -> Result<(), PlotError> {
-        self.be
-            .draw_rect((p(x0), p(y0)), (p(x1), p(y1)), &rgb(color), true)
-            .map_err(draw_err)
-    }
-
-    /// Crisp 1-px horizontal line filling the logical pixel row that contains `y`.
-    pub fn hline(&mut self, x0: f64, x1: f64, y: f64, color: Rgb) -> Result<(), PlotError> {
-        let row = y.floor();
-        self.fill_rect((x0, row), (x1, row + 1.0), color)
-    }
-
-    /// Crisp 1-px vertical line filling the logical pixel column that contains `x`.
-    pub fn vline(&mut self, x: f64, y0: f64, y1: f64, color: Rgb) -> Result<(), PlotError> {
-        let col = x.floor();
-        self.fill_rect((col, y0), (col + 1.0, y1), color)
-    }
-
+impl<DB: DrawingBackend> Pen<'_, DB> {
     /// Filled polygon.
-    pub fn fill_polygon(&mut self, pts: &[(f64, f64)], color: Rgb) -> Result<(), PlotError> {
+    pub fn fill_polygon(&mut self, pts: &[(f64, f64)], color: Rgb) -> DrawResult<DB> {
         if pts.len() < 3 {
             return Ok(());
         }
         let v: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| (p(x), p(y))).collect();
-        self.be.fill_polygon(v, &rgb(color)).map_err(draw_err)
+        self.be.fill_polygon(v, &rgb(color))
     }
 
     /// Filled disc.
@@ -224,11 +152,9 @@ impl Surface<'_> {
         (x, y): (f64, f64),
         radius_px: f64,
         color: Rgb,
-    ) -> Result<(), PlotError> {
+    ) -> DrawResult<DB> {
         let r = (radius_px * SS).round().max(1.0) as u32;
-        self.be
-            .draw_circle((p(x), p(y)), r, &rgb(color), true)
-            .map_err(draw_err)
+        self.be.draw_circle((p(x), p(y)), r, &rgb(color), true)
     }
 
     /// Circle outline of stroke `width_px` centred on radius `radius_px`.
@@ -238,23 +164,21 @@ impl Surface<'_> {
         radius_px: f64,
         width_px: f64,
         color: Rgb,
-    ) -> Result<(), PlotError> {
+    ) -> DrawResult<DB> {
         let r = (radius_px * SS).round().max(1.0) as u32;
         let w = (width_px * SS).round().max(1.0) as u32;
         let style = ShapeStyle::from(&rgb(color)).stroke_width(w);
-        self.be
-            .draw_circle((p(x), p(y)), r, &style, false)
-            .map_err(draw_err)
+        self.be.draw_circle((p(x), p(y)), r, &style, false)
     }
 
     /// Polyline of `width_px` with round joins and caps: one quad per segment plus a disc at
-    /// every vertex, which stays clean at sharp turns (plotters' polygonized paths spike there).
+    /// every vertex, which stays clean at sharp turns and where the line crosses itself.
     pub fn stroke_polyline(
         &mut self,
         pts: &[(f64, f64)],
         width_px: f64,
         color: Rgb,
-    ) -> Result<(), PlotError> {
+    ) -> DrawResult<DB> {
         if pts.len() < 2 {
             return Ok(());
         }
@@ -263,8 +187,7 @@ impl Surface<'_> {
         if w_phys <= 1.5 {
             for s in pts.windows(2) {
                 self.be
-                    .draw_line((p(s[0].0), p(s[0].1)), (p(s[1].0), p(s[1].1)), &c)
-                    .map_err(draw_err)?;
+                    .draw_line((p(s[0].0), p(s[0].1)), (p(s[1].0), p(s[1].1)), &c)?;
             }
             return Ok(());
         }
@@ -284,45 +207,13 @@ impl Surface<'_> {
                 ((bx - nx).round() as i32, (by - ny).round() as i32),
                 ((ax - nx).round() as i32, (ay - ny).round() as i32),
             ];
-            self.be.fill_polygon(quad, &c).map_err(draw_err)?;
+            self.be.fill_polygon(quad, &c)?;
         }
         let jr = (r - 0.25).round().max(1.0) as u32;
         for &(x, y) in pts {
-            self.be
-                .draw_circle((p(x), p(y)), jr, &c, true)
-                .map_err(draw_err)?;
+            self.be.draw_circle((p(x), p(y)), jr, &c, true)?;
         }
         Ok(())
-    }
-
-    /// Copies a supersampled RGB image to the physical pixel position of logical `(x, y)`.
-    /// Returns the physical origin used, so callers can size their images to match.
-    pub fn blit_phys(
-        &mut self,
-        (px, py): (i32, i32),
-        (w, h): (u32, u32),
-        rgb: &[u8],
-    ) -> Result<(), PlotError> {
-        if rgb.len() < (w as usize) * (h as usize) * 3 {
-            return Err(PlotError::Draw("image buffer too short".to_string()));
-        }
-        self.be.blit_bitmap((px, py), (w, h), rgb).map_err(draw_err)
-    }
-
-    /// Physical pixel rectangle `[x0, x1) x [y0, y1)` covered by a logical rectangle.
-    pub fn phys_rect(&self, (x0, y0): (f64, f64), (x1, y1): (f64, f64)) -> (i32, i32, i32, i32) {
-        let (w, h) = (self.phys_size.0 as i32, self.phys_size.1 as i32);
-        (
-            p(x0).clamp(0, w),
-            p(y0).clamp(0, h),
-            p(x1).clamp(0, w),
-            p(y1).clamp(0, h),
-        )
-    }
-
-    /// Flushes pending drawing (a no-op for buffers, kept for backend correctness).
-    pub fn finish(mut self) -> Result<(), PlotError> {
-        self.be.present().map_err(draw_err)
     }
 }
 

@@ -87,34 +87,36 @@ pub(crate) fn widen_degenerate(lo: f64, hi: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Range and step for a linear axis: the data extent widened outward to whole steps, with the
-/// step chosen for about `max_ticks` ticks (or the user's `step`).
-pub(crate) fn auto_linear(
-    data_lo: f64,
-    data_hi: f64,
-    max_ticks: usize,
-    family: StepFamily,
-    step: Option<f64>,
-) -> (f64, f64) {
-    let (lo, hi) = widen_degenerate(data_lo, data_hi);
-    let s = step.unwrap_or_else(|| nice_step((hi - lo) / max_ticks.max(1) as f64, family));
-    let a = (lo / s + 1e-9).floor() * s;
-    let b = (hi / s - 1e-9).ceil() * s;
-    if a < b && a.is_finite() && b.is_finite() {
+/// A linear axis range fitted to the data extent `lo..=hi`: `margin_frac` of the span added
+/// on each side (a constant series is first padded around its value), so every point is
+/// inside and the axis is no wider than the data need.
+pub(crate) fn fit_linear(lo: f64, hi: f64, margin_frac: f64) -> (f64, f64) {
+    let (lo, hi) = widen_degenerate(lo, hi);
+    // Halved before the difference so that extents near f64::MAX do not overflow.
+    let m = (hi * 0.5 - lo * 0.5) * 2.0 * margin_frac;
+    let (a, b) = (lo - m, hi + m);
+    if a.is_finite() && b.is_finite() && a < b {
         (a, b)
     } else {
         (lo, hi)
     }
 }
 
-/// Range of a log axis: the positive data extent widened outward to whole decades.
-pub(crate) fn auto_log(data_lo: f64, data_hi: f64) -> (f64, f64) {
-    let a = (data_lo.log10() + 1e-9).floor();
-    let mut b = (data_hi.log10() - 1e-9).ceil();
-    if b <= a {
-        b = a + 1.0;
+/// A log axis range fitted to the positive extent `lo..=hi`: `margin_frac` of the span in
+/// decades added on each side (a single value gets half a decade each way).
+pub(crate) fn fit_log(lo: f64, hi: f64, margin_frac: f64) -> (f64, f64) {
+    let (mut a, mut b) = (lo.log10(), hi.log10());
+    if !(b - a > 1e-9) {
+        a -= 0.5;
+        b += 0.5;
     }
-    (10f64.powf(a), 10f64.powf(b))
+    let m = (b - a) * margin_frac;
+    let (x, y) = (10f64.powf(a - m), 10f64.powf(b + m));
+    if x.is_finite() && y.is_finite() && x > 0.0 && x < y {
+        (x, y)
+    } else {
+        (lo, hi)
+    }
 }
 
 /// Decimal places needed to print multiples of `step` exactly.
@@ -272,7 +274,68 @@ pub(crate) fn log_ticks(lo: f64, hi: f64, max_labels: usize) -> Vec<Tick> {
     ticks
 }
 
+/// A resolved axis as a plotters coordinate: the range mapping and ticks chosen here (plotters'
+/// own key points know neither degree steps nor log minor ticks), with plotters drawing the
+/// axis, grid, tick marks and labels from them.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AxisCoord {
+    pub map: AxisMap,
+    pub ticks: Vec<Tick>,
+}
+
+impl AxisCoord {
+    /// The label of the tick at `v` (plotters hands back the key points given to it), or an
+    /// empty string for an unlabelled one.
+    pub fn label(&self, v: f64) -> String {
+        self.ticks
+            .iter()
+            .find(|t| t.value == v)
+            .and_then(|t| t.label.clone())
+            .unwrap_or_default()
+    }
+}
+
+impl plotters::coord::ranged1d::Ranged for AxisCoord {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+
+    /// Pixel of `v` for plotters' inclusive pixel range `limit` (first to last pixel; reversed
+    /// for y). The continuous position runs over the whole pixels, edge to edge, as
+    /// [`crate::PanelFrame::to_pixel`] reports it.
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let (a, b) = if limit.0 <= limit.1 {
+            (f64::from(limit.0), f64::from(limit.1) + 1.0)
+        } else {
+            (f64::from(limit.0) + 1.0, f64::from(limit.1))
+        };
+        let Some(f) = self.map.frac(*v) else {
+            return limit.0;
+        };
+        let p = (a + f * (b - a)).floor();
+        let (lo, hi) = (limit.0.min(limit.1), limit.0.max(limit.1));
+        if p.is_finite() {
+            (p.clamp(f64::from(lo), f64::from(hi))) as i32
+        } else {
+            limit.0
+        }
+    }
+
+    fn key_points<H: plotters::coord::ranged1d::KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        let bold_only = !hint.weight().allow_light_points();
+        self.ticks
+            .iter()
+            .filter(|t| !bold_only || t.major || t.label.is_some())
+            .map(|t| t.value)
+            .collect()
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.map.lo..self.map.hi
+    }
+}
+
 #[cfg(test)]
+
 mod tests {
     use super::*;
 
@@ -288,24 +351,25 @@ mod tests {
     }
 
     #[test]
-    fn auto_linear_widens_to_whole_steps() {
-        let (lo, hi) = auto_linear(0.3, 9.7, 5, StepFamily::Decimal, None);
-        assert_eq!((lo, hi), (0.0, 10.0));
-        let (lo, hi) = auto_linear(-42.0, 17.0, 6, StepFamily::Decimal, None);
-        assert_eq!((lo, hi), (-50.0, 20.0));
-        // Degenerate data get a pad around the value.
-        let (lo, hi) = auto_linear(5.0, 5.0, 5, StepFamily::Decimal, None);
-        assert!(lo < 5.0 && hi > 5.0);
-        let (lo, hi) = auto_linear(0.0, 0.0, 5, StepFamily::Decimal, None);
+    fn fitted_linear_range_adds_the_margin_and_no_more() {
+        let (lo, hi) = fit_linear(0.3, 9.7, 0.05);
+        assert!((lo - (0.3 - 0.47)).abs() < 1e-12 && (hi - (9.7 + 0.47)).abs() < 1e-12);
+        // Constant data get a pad around the value, then the margin.
+        let (lo, hi) = fit_linear(5.0, 5.0, 0.0);
+        assert!(lo < 5.0 && hi > 5.0 && (lo + hi - 10.0).abs() < 1e-12);
+        let (lo, hi) = fit_linear(0.0, 0.0, 0.0);
         assert!(lo <= -1.0 && hi >= 1.0);
+        // Near f64::MAX the margin is dropped rather than overflowing.
+        let (lo, hi) = fit_linear(-f64::MAX, f64::MAX, 0.05);
+        assert_eq!((lo, hi), (-f64::MAX, f64::MAX));
     }
 
     #[test]
-    fn auto_log_snaps_to_decades() {
-        let (lo, hi) = auto_log(0.03, 250.0);
-        assert!((lo - 0.01).abs() < 1e-15 && (hi - 1000.0).abs() < 1e-9);
-        let (lo, hi) = auto_log(10.0, 10.0);
-        assert!((lo - 10.0).abs() < 1e-12 && (hi - 100.0).abs() < 1e-9);
+    fn fitted_log_range_adds_the_margin_in_decades() {
+        let (lo, hi) = fit_log(0.1, 100.0, 0.1);
+        assert!((lo.log10() + 1.3).abs() < 1e-12 && (hi.log10() - 2.3).abs() < 1e-12);
+        let (lo, hi) = fit_log(10.0, 10.0, 0.0);
+        assert!((lo.log10() - 0.5).abs() < 1e-12 && (hi.log10() - 1.5).abs() < 1e-12);
     }
 
     #[test]

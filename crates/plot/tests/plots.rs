@@ -4,7 +4,7 @@
 use plot::{
     Axis, BodePlot, BodeSeries, Canvas, FrequencyResponse, HeatMap, LegendPosition, LinePlot,
     LineStyle, Mark, Marker, MarkerShape, Panel, PanelFrame, PlotError, Rendered, Rgb,
-    ScatterGroup, ScatterPlot, ScatterPoint, Series, StackedPlot,
+    ScatterGroup, ScatterPlot, ScatterPoint, Series, StackedPlot, XMark,
 };
 
 struct Image {
@@ -240,27 +240,100 @@ fn data_outside_a_fixed_range_are_clipped_to_the_plot_area() {
 }
 
 #[test]
-fn auto_ranges_cover_the_data_with_round_ends() {
+fn auto_ranges_fit_the_data_with_the_margin_and_no_more() {
+    // Data with NaN gaps: the fitted ranges hold every finite point, and are no wider than the
+    // finite extent plus the axis margin on each side.
     let x: Vec<f64> = (0..50).map(|i| 0.37 + i as f64 * 0.2).collect();
-    let y: Vec<f64> = x.iter().map(|v| -3.3 + 0.9 * v).collect();
+    let y: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if i % 7 == 3 {
+                f64::NAN
+            } else {
+                -3.3 + 0.9 * v + (v * 3.0).sin()
+            }
+        })
+        .collect();
+    let mut xn = x.clone();
+    xn[10] = f64::NAN;
     let plot = LinePlot {
-        series: vec![Series::new("s", x.clone(), y.clone())],
+        series: vec![Series::new("s", xn.clone(), y.clone())],
         ..LinePlot::default()
     };
     let r = plot.render().expect("renders");
     let f = &r.panels[0];
-    let (xmin, xmax) = (x[0], x[49]);
-    let (ymin, ymax) = (y[0], y[49]);
-    assert!(f.x.min <= xmin && f.x.max >= xmax, "{:?}", f.x);
-    assert!(f.y.min <= ymin && f.y.max >= ymax, "{:?}", f.y);
-    // Not absurdly loose.
-    assert!(f.x.max - f.x.min < 2.0 * (xmax - xmin));
-    assert!(f.y.max - f.y.min < 2.0 * (ymax - ymin));
+    let finite: Vec<(f64, f64)> = xn
+        .iter()
+        .zip(&y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect();
+    let extent = |k: fn(&(f64, f64)) -> f64| {
+        finite
+            .iter()
+            .map(k)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let (xmin, xmax) = extent(|p| p.0);
+    let (ymin, ymax) = extent(|p| p.1);
+    let margin = plot::DEFAULT_MARGIN_PCT / 100.0;
+    for (axis, lo, hi) in [(&f.x, xmin, xmax), (&f.y, ymin, ymax)] {
+        assert!(
+            axis.min <= lo && axis.max >= hi,
+            "{axis:?} holds {lo}..{hi}"
+        );
+        let span = hi - lo;
+        assert!(
+            (lo - axis.min) <= margin * span * (1.0 + 1e-9)
+                && (axis.max - hi) <= margin * span * (1.0 + 1e-9),
+            "{axis:?} no wider than {lo}..{hi} plus {margin} of the span"
+        );
+        assert!(
+            (lo - axis.min) > 0.5 * margin * span,
+            "a margin is kept: {axis:?}"
+        );
+    }
+    // A zero margin puts the extreme points on the frame.
+    let plot = LinePlot {
+        x_axis: Axis::new("t (s)").margin_pct(0.0),
+        series: vec![Series::new("s", x.clone(), vec![2.0; x.len()])],
+        ..LinePlot::default()
+    };
+    let r = plot.render().expect("renders");
+    let f = &r.panels[0];
+    assert_eq!((f.x.min, f.x.max), (x[0], x[49]));
+    // A constant series gets a symmetric pad around its value.
+    assert!(f.y.min < 2.0 && f.y.max > 2.0);
+    assert!(((f.y.min + f.y.max) / 2.0 - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn log_axis_ranges_fit_in_decades() {
+    let w: Vec<f64> = (0..12).map(|i| 0.098 * 1.6f64.powi(i)).collect();
+    let plot = LinePlot {
+        x_axis: Axis::new("f (rad/s)").log10(),
+        series: vec![Series::new("s", w.clone(), vec![1.0; w.len()])],
+        ..LinePlot::default()
+    };
+    let r = plot.render().expect("renders");
+    let f = &r.panels[0];
+    let (a, b) = (w[0].log10(), w[11].log10());
+    let m = plot::DEFAULT_MARGIN_PCT / 100.0 * (b - a);
+    assert!((f.x.min.log10() - (a - m)).abs() < 1e-9, "{:?}", f.x);
+    assert!((f.x.max.log10() - (b + m)).abs() < 1e-9, "{:?}", f.x);
+}
+
+/// Near-black text pixels (legend labels; the data here are red, the grid light grey).
+fn dark(c: (u8, u8, u8)) -> bool {
+    c.0 < 90 && c.1 < 90 && c.2 < 90
 }
 
 #[test]
 fn auto_legend_avoids_the_data() {
-    // Data crowd the upper right corner; the legend border grey must appear elsewhere.
+    // Data crowd the upper right corner; the legend must go to a free one.
     let x: Vec<f64> = (0..=100).map(|i| 6.0 + i as f64 * 0.04).collect();
     let y: Vec<f64> = x
         .iter()
@@ -280,13 +353,43 @@ fn auto_legend_avoids_the_data() {
         (a.left_px + a.right_px) / 2.0,
         (a.top_px + a.bottom_px) / 2.0,
     );
-    let border = |c: (u8, u8, u8)| c == (0xa8, 0xa8, 0xa8);
-    let upper_right = img.count_in((mx, a.top_px, a.right_px, my), border);
-    let upper_left = img.count_in((a.left_px, a.top_px, mx, my), border);
+    let upper_right = img.count_in((mx, a.top_px + 2.0, a.right_px - 2.0, my), dark);
+    let upper_left = img.count_in((a.left_px + 2.0, a.top_px + 2.0, mx, my), dark);
     assert_eq!(upper_right, 0);
     assert!(
-        upper_left > 50,
-        "legend moved to the free upper left corner"
+        upper_left > 30,
+        "legend text in the free upper left corner: {upper_left}"
+    );
+}
+
+#[test]
+fn legend_goes_outside_when_no_corner_is_free() {
+    // A band of data through all four corners: no corner is free, so the legend sits right of
+    // the plot area and the plot area narrows for it.
+    let x: Vec<f64> = (0..=400).map(|i| i as f64 * 0.025).collect();
+    let y: Vec<f64> = x.iter().map(|v| 5.0 + 4.8 * (v * 9.0).sin()).collect();
+    let make = |legend| LinePlot {
+        canvas: Canvas::new(700, 400),
+        x_axis: Axis::new("x").range(0.0, 10.0),
+        y_axis: Axis::new("y").range(0.0, 10.0),
+        series: vec![Series::new("band", x.clone(), y.clone()).color(Rgb::RED)],
+        legend,
+    };
+    let hidden = make(LegendPosition::Hidden).render().expect("renders");
+    let auto = make(LegendPosition::Auto).render().expect("renders");
+    let (ah, aa) = (hidden.panels[0].area, auto.panels[0].area);
+    assert!(aa.right_px < ah.right_px - 40.0, "{aa:?} vs {ah:?}");
+    let img = Image::decode(&auto.png);
+    let inside = (
+        aa.left_px + 2.0,
+        aa.top_px + 2.0,
+        aa.right_px - 2.0,
+        aa.bottom_px - 2.0,
+    );
+    assert_eq!(img.count_in(inside, dark), 0, "no legend text inside");
+    assert!(
+        img.count_in((aa.right_px + 4.0, aa.top_px, 700.0, aa.bottom_px), dark) > 30,
+        "legend text right of the plot area"
     );
 }
 
@@ -311,6 +414,7 @@ fn stacked_panels_share_x_and_keep_their_own_data() {
                 vec![Series::new("c", t.clone(), wave(0.2)).color(Rgb::BLUE)],
             ),
         ],
+        x_marks: vec![],
     };
     let r = plot.render().expect("renders");
     let img = Image::decode(&r.png);
@@ -391,16 +495,144 @@ fn bode_plot_draws_gain_and_phase_panels() {
     let (g, p) = (&r.panels[0], &r.panels[1]);
     assert_eq!(g.x.scale, plot::Scale::Log10);
     assert!(g.area.bottom_px < p.area.top_px, "gain above phase");
-    assert!((g.x.min - 0.1).abs() < 1e-12 && (g.x.max - 100.0).abs() < 1e-9);
+    // The frequency axis is fitted to 0.1..100 rad/s plus its margin in decades.
+    let m = plot::DEFAULT_MARGIN_PCT / 100.0 * 3.0;
+    assert!((g.x.min.log10() - (-1.0 - m)).abs() < 1e-9, "{:?}", g.x);
+    assert!((g.x.max.log10() - (2.0 + m)).abs() < 1e-9, "{:?}", g.x);
     assert!(img.any_near(expected_px(g, 0.3, -20.0), 1, reddish));
     assert!(img.any_near(expected_px(g, 3.0, -10.0), 1, reddish));
     assert!(img.any_near(expected_px(p, 0.3, 0.0), 1, reddish));
     assert!(img.any_near(expected_px(p, 3.0, 30.0), 1, reddish));
     // The analytic phase line at w = 1 is 45 deg.
     assert!(img.any_near(expected_px(p, 1.0, 45.0), 2, bluish));
-    // Phase auto ticks on a degree step put the range on multiples of 15 deg.
-    assert_eq!(p.y.min % 15.0, 0.0);
-    assert_eq!(p.y.max % 15.0, 0.0);
+    // The phase axis is fitted to the phases drawn: 0 to 90 deg, plus its margin.
+    assert!(p.y.min < 0.0 && p.y.min > -10.0, "{:?}", p.y);
+    assert!(p.y.max > 84.0 && p.y.max < 100.0, "{:?}", p.y);
+}
+
+/// A pure delay e^{-sT} (gain 0 dB, phase -w T) sampled as a phase meter reports it, wrapped
+/// into (-180, 180].
+fn delay_bode(t_s: f64) -> (Vec<f64>, Vec<f64>) {
+    let w: Vec<f64> = (0..=200)
+        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 200.0))
+        .collect();
+    let wrapped = w
+        .iter()
+        .map(|w| {
+            let r = -w * t_s;
+            r.sin().atan2(r.cos()).to_degrees()
+        })
+        .collect();
+    (w, wrapped)
+}
+
+#[test]
+fn bode_phase_is_unwrapped_past_minus_180() {
+    let t_s = 1.0;
+    let (w, wrapped) = delay_bode(t_s);
+    assert!(wrapped.iter().any(|p| *p > 90.0), "the samples do wrap");
+    let plot = |unwrap_phase| BodePlot {
+        canvas: Canvas::new(800, 600),
+        series: vec![BodeSeries {
+            name: "delay".to_string(),
+            color: Some(Rgb::BLUE),
+            line: Some(FrequencyResponse {
+                frequency: w.clone(),
+                gain_db: vec![0.0; w.len()],
+                phase_deg: wrapped.clone(),
+            }),
+            ..BodeSeries::default()
+        }],
+        unwrap_phase,
+        legend: LegendPosition::Hidden,
+        ..BodePlot::default()
+    };
+    let r = plot(true).render().expect("renders");
+    let img = Image::decode(&r.png);
+    let p = &r.panels[1];
+    // The axis reaches the closed form's -w_max T (-573 deg at 10 rad/s), and no higher than
+    // zero plus its margin.
+    let end = -(w[200] * t_s).to_degrees();
+    assert!(p.y.min <= end && p.y.min > end - 60.0, "{:?}", p.y);
+    assert!(p.y.max < 20.0, "{:?}", p.y);
+    // The line follows -w T, past -180 deg, continuously.
+    for &wk in &[0.5, 2.0, 4.0, 8.0] {
+        let q = expected_px(p, wk, -(wk * t_s).to_degrees());
+        assert!(
+            img.any_near(q, 2, bluish),
+            "delay phase at {wk} rad/s ({q:?})"
+        );
+    }
+    // Drawn as given, the phase stays within +-180 deg.
+    let r = plot(false).render().expect("renders");
+    assert!(r.panels[1].y.min > -200.0 && r.panels[1].y.max < 200.0);
+}
+
+#[test]
+fn bode_points_move_onto_their_lines_branch() {
+    // Points measured a turn away from the line's branch are drawn on it.
+    let (w, wrapped) = delay_bode(1.0);
+    // -172 and -458 deg, each reported a turn up (188 deg, and -98 deg: more than half a turn
+    // apart, so unwrapping the points alone could not place them).
+    let pts_w: Vec<f64> = vec![3.0, 8.0];
+    let pts_p: Vec<f64> = pts_w.iter().map(|w| -w.to_degrees() + 360.0).collect();
+    let plot = BodePlot {
+        canvas: Canvas::new(800, 600),
+        series: vec![BodeSeries {
+            name: "delay".to_string(),
+            color: Some(Rgb::RED),
+            line: Some(FrequencyResponse {
+                frequency: w.clone(),
+                gain_db: vec![0.0; w.len()],
+                phase_deg: wrapped,
+            }),
+            points: Some(FrequencyResponse {
+                frequency: pts_w.clone(),
+                gain_db: vec![0.0; 2],
+                phase_deg: pts_p,
+            }),
+            marker: Marker::filled(MarkerShape::Square),
+            ..BodeSeries::default()
+        }],
+        legend: LegendPosition::Hidden,
+        ..BodePlot::default()
+    };
+    let r = plot.render().expect("renders");
+    let p = &r.panels[1];
+    assert!(p.y.max < 20.0, "no point a turn above the line: {:?}", p.y);
+    let img = Image::decode(&r.png);
+    for &wk in &pts_w {
+        let q = expected_px(p, wk, -wk.to_degrees());
+        assert!(
+            img.any_near(q, 1, reddish),
+            "point at {wk} rad/s on the line"
+        );
+    }
+}
+
+#[test]
+fn bode_legend_lists_systems_and_explains_lines_and_points_once() {
+    // Two systems plus one row each for lines and points: four rows right of the gain panel.
+    let mut b = bode();
+    b.line_label = "analytic".into();
+    b.points_label = "measured".into();
+    b.legend = LegendPosition::Outside;
+    let r = b.render().expect("renders");
+    let img = Image::decode(&r.png);
+    let g = &r.panels[0];
+    let rows: Vec<bool> = (g.area.top_px as i64..g.area.bottom_px as i64)
+        // Text only: the samples end 49 px right of the plot area, the text starts at 56.
+        .map(|y| (g.area.right_px as i64 + 54..800).any(|x| img.px(x, y).is_some_and(dark)))
+        .collect();
+    // Count runs of text rows (a descender may leave a one-row gap of its own).
+    let marks: String = rows.iter().map(|r| if *r { '#' } else { '.' }).collect();
+    let runs = marks
+        .replace("#.#", "###")
+        .replace("#..#", "####")
+        .split('.')
+        .filter(|r| !r.is_empty())
+        .count();
+    assert_eq!(runs, 4, "legend rows: {marks}");
 }
 
 #[test]
@@ -664,4 +896,42 @@ fn every_kind_renders_with_defaults_and_degenerate_data() {
     };
     let img = Image::decode(&plot::heat_map(&single_cell).expect("1x1 heat map"));
     assert_eq!((img.w, img.h), (960, 640));
+}
+
+#[test]
+fn x_marks_cross_every_panel_and_skip_outside_the_range() {
+    let t: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+    let wave: Vec<f64> = t.iter().map(|v| (v * 0.7).sin()).collect();
+    let panel = || {
+        Panel::new(
+            Axis::new("y"),
+            vec![Series::new("", t.clone(), wave.clone())],
+        )
+    };
+    let mark = XMark {
+        color: Rgb::RED,
+        style: LineStyle::Solid,
+        ..XMark::new(4.0, "event")
+    };
+    let far = XMark::new(20.0, "after the end");
+    let plot = StackedPlot {
+        canvas: Canvas::new(600, 500),
+        x_axis: Axis::new("t (s)").range(0.0, 10.0),
+        panels: vec![panel(), panel()],
+        x_marks: vec![mark, far],
+    };
+    let r = plot.render().expect("renders");
+    let img = Image::decode(&r.png);
+    for f in &r.panels {
+        let x = expected_px(f, 4.0, 0.0).0;
+        let hits = (1..10)
+            .filter(|k| {
+                let y = f.area.top_px + (f.area.bottom_px - f.area.top_px) * *k as f64 / 10.0;
+                img.any_near((x, y), 1, reddish)
+            })
+            .count();
+        assert!(hits >= 8, "mark at 4 s across the panel: {hits}");
+        let x6 = expected_px(f, 6.0, 0.0).0;
+        assert!(!img.any_near((x6, (f.area.top_px + f.area.bottom_px) / 2.0), 3, reddish));
+    }
 }

@@ -42,6 +42,38 @@ fn b(x: bool) -> f64 {
     if x { 1.0 } else { 0.0 }
 }
 
+/// The columns that are non-zero exactly on the rows where the wake acts on the airframe.
+pub const WAKE_LOAD_COLUMNS: [&str; 6] = [
+    "wake_l_n_m",
+    "wake_m_n_m",
+    "wake_n_n_m",
+    "wake_fx_n",
+    "wake_fy_n",
+    "wake_fz_n",
+];
+
+/// Time (`t_s`) of the first row of a recorded time series on which the wake acts on the
+/// airframe (a wake load is non-zero: the tick the encounter metrics count from, as finely as
+/// the output rate records it). `None` when it never does or a column is missing.
+pub fn first_wake_contact_s<'a, S: AsRef<str>>(
+    names: &[S],
+    rows: impl IntoIterator<Item = &'a [f64]>,
+) -> Option<f64> {
+    let at = |n: &str| names.iter().position(|c| c.as_ref() == n);
+    let t = at("t_s")?;
+    let loads: Vec<usize> = WAKE_LOAD_COLUMNS
+        .iter()
+        .map(|n| at(n))
+        .collect::<Option<_>>()?;
+    rows.into_iter()
+        .find(|r| {
+            loads
+                .iter()
+                .any(|&k| r.get(k).is_some_and(|v| v.is_finite() && *v != 0.0))
+        })
+        .and_then(|r| r.get(t).copied())
+}
+
 /// The columns of `timeseries.csv`, in order.
 pub const COLUMNS: &[Col] = &[
     ("t_s", |s| s.out.t_s),

@@ -208,6 +208,61 @@ impl Scenario {
         toml::to_string(self).unwrap_or_else(|e| format!("# could not serialize: {e}\n"))
     }
 
+    /// The condition flown, in one line for figure titles: aircraft and speed, the encounter
+    /// (strength, entry angles, side, where), turbulence and the interaction model, from the
+    /// values themselves (a description can drift from them).
+    pub fn condition(&self) -> String {
+        let mut parts = vec![format!(
+            "{} at {:.0} kt IAS",
+            self.aircraft, self.initial.ias_kt
+        )];
+        match &self.encounter {
+            Some(e) if e.enabled => {
+                let mut enc = match (e.gamma0_m2ps, &e.generator) {
+                    (Some(g), _) => format!("Γ0 {g:.1} m²/s"),
+                    (None, Some(n)) => format!("generator {n}"),
+                    (None, None) => "encounter".to_string(),
+                };
+                if let (Some(psi), Some(theta)) = (e.psi_wv_deg, e.theta_wv_deg) {
+                    enc.push_str(&format!(", ψ/θ {psi:+}/{theta:+} deg"));
+                }
+                let side = match e.vortex {
+                    wake::VortexSide::Left => "left",
+                    wake::VortexSide::Right => "right",
+                };
+                enc.push_str(&format!(", {side} vortex"));
+                if let Some(h) = e.encounter_height_m {
+                    enc.push_str(&format!(" at {h:.0} m"));
+                } else if let Some(t) = e.encounter_time_s {
+                    enc.push_str(&format!(" at {t} s"));
+                }
+                parts.push(enc);
+            }
+            _ => parts.push("no wake".to_string()),
+        }
+        let turb = self.turbulence.as_ref().map(|t| {
+            let mut v = Vec::new();
+            if t.level != wake::turbulence::TurbulenceLevel::None {
+                v.push(format!("{:?} turbulence", t.level).to_lowercase());
+            }
+            if t.dryden != wake::turbulence::Severity::None {
+                v.push(format!("{:?} Dryden gusts", t.dryden).to_lowercase());
+            }
+            v.join(", ")
+        });
+        match turb {
+            Some(t) if !t.is_empty() => parts.push(t),
+            _ => parts.push("calm air".to_string()),
+        }
+        if self.encounter.as_ref().is_some_and(|e| e.enabled) {
+            parts.push(format!("{:?} interaction", self.interaction).to_lowercase());
+            if !self.wake.air_data {
+                parts.push("wake kept off the air data".to_string());
+            }
+        }
+        parts.join(", ")
+    }
+
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let s = &self.sim;
         check(

@@ -262,9 +262,23 @@ impl WakeMap {
 
     /// The rolling moment coefficient by rows (the heat map's z).
     pub fn cl_rows(&self) -> Vec<Vec<f64>> {
+        self.rows(|c| c.cl_roll)
+    }
+
+    /// The pitching moment coefficient by rows.
+    pub fn cm_rows(&self) -> Vec<Vec<f64>> {
+        self.rows(|c| c.cm_pitch)
+    }
+
+    /// The yawing moment coefficient by rows.
+    pub fn cn_rows(&self) -> Vec<Vec<f64>> {
+        self.rows(|c| c.cn_yaw)
+    }
+
+    fn rows(&self, pick: impl Fn(&WakeCoefficients) -> f64) -> Vec<Vec<f64>> {
         self.cells
             .chunks(self.points)
-            .map(|r| r.iter().map(|c| c.c.cl_roll).collect())
+            .map(|r| r.iter().map(|c| pick(&c.c)).collect())
             .collect()
     }
 

@@ -152,7 +152,9 @@ enum Command {
         #[arg(long)]
         air_data: bool,
     },
-    /// Map the wake's induced loads over the c.g.'s offset from the chosen core (CSV + PNG).
+    /// Map the wake's induced loads over the c.g.'s offset from the chosen core: wake_map.csv
+    /// and heat maps of the rolling, pitching and yawing moment coefficients
+    /// (wake_map_cl.png, wake_map_cm.png, wake_map_cn.png).
     WakeMap {
         /// Scenario with an [encounter] (default: table5-g1500-r15-300ft).
         #[arg(long)]

@@ -152,7 +152,8 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
     if !(rate_hz.is_finite() && (20.0..=10_000.0).contains(&rate_hz)) {
         bail!("--rate-hz {rate_hz}: expected 20 to 10000 Hz");
     }
-    let report = washout::evaluate(&cfg, &SafeSpec::seed_like(1.0 / rate_hz))?;
+    let spec = SafeSpec::seed_like(1.0 / rate_hz);
+    let report = washout::evaluate(&cfg, &spec)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut csv = String::from(washout::SafeReport::CSV_HEADER);
     csv.push('\n');
@@ -213,12 +214,33 @@ pub fn safe_cmd(config: Option<&Path>, out: &Path, rate_hz: f64) -> Result<()> {
                 ..Default::default()
             });
         }
+        // The "scenario" of a SAFE run is the washout configuration and its rate; the drive
+        // is a fixed sum of sines (no random draw).
+        let freqs: Vec<f64> = report.rows.iter().map(|r| r.freq_radps).collect();
+        let (f_lo, f_hi) = freqs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+                (a.min(*f), b.max(*f))
+            });
         let bode = plot::BodePlot {
-            canvas: plot::Canvas::new(960, 720).title(format!(
-                "S.01 {} channel: SAFE (points), transfer function (lines)",
-                ch.name()
-            )),
+            canvas: plot::Canvas::new(960, 720)
+                .title(format!(
+                    "SAFE frequency response, {} channel: S.01 washout ({})",
+                    ch.name(),
+                    config.map_or_else(
+                        || "embedded config/washout/s01.toml".to_string(),
+                        |p| p.display().to_string()
+                    )
+                ))
+                .subtitle(format!(
+                    "{rate_hz} Hz; one axis driven at a time, {} sines from {f_lo:.3} to {f_hi:.1} rad/s, {:.0} s settling, {:.0} s record",
+                    spec.bins.len(),
+                    spec.settle_s,
+                    spec.record_s
+                )),
             series,
+            line_label: "transfer function (analytic)".into(),
+            points_label: "SAFE measurement".into(),
             ..Default::default()
         };
         let png = bode

@@ -1,8 +1,10 @@
 //! `wakesim plot RUN_DIR --out FILE.png`: time histories of a recorded run in the style of the
-//! seeds' figure 6 (bank, rates, angles of attack and sideslip true and indicated, load factors,
-//! height), so a run can be looked at without other tools. `--air-data` plots the air data
-//! system instead, as seed 000 figure 6c does: the 6-DOF (true) alpha, beta, static and dynamic
-//! pressure beside the computed (indicated) ones, with the vanes' bare point samples.
+//! seeds' figure 6 (bank, rates, angles of attack and sideslip true and indicated, the control
+//! surfaces, load factors, wake rolling moment, height), so a run can be looked at without
+//! other tools. `--air-data` plots the air data system instead, as seed 000 figure 6c does: the
+//! 6-DOF (true) alpha, beta, static and dynamic pressure beside the computed (indicated) ones,
+//! with the vanes' bare point samples. Both name the scenario, its seed and the condition
+//! flown, and mark the first wake contact (the first recorded row with a wake load).
 
 use crate::configs::read_text;
 use crate::motion_cmd::write_atomic;
@@ -45,7 +47,8 @@ pub fn plot_run(
         ))
     };
     let kpa = 1e-3;
-    let (panels, title) = if air_data {
+    let out_side = plot::LegendPosition::Outside;
+    let (panels, what) = if air_data {
         (
             vec![
                 plot::Panel::new(
@@ -55,7 +58,8 @@ pub fn plot_run(
                         series("α ADS", "alpha_ind_rad", deg)?,
                         series("α point samples", "alpha_point_rad", deg)?,
                     ],
-                ),
+                )
+                .legend(out_side),
                 plot::Panel::new(
                     plot::Axis::new("β (deg)"),
                     vec![
@@ -63,42 +67,65 @@ pub fn plot_run(
                         series("β ADS", "beta_ind_rad", deg)?,
                         series("β point samples", "beta_point_rad", deg)?,
                     ],
-                ),
+                )
+                .legend(out_side),
                 plot::Panel::new(
                     plot::Axis::new("static pressure (kPa)"),
                     vec![
                         series("p 6-DOF", "p_static_pa", kpa)?,
                         series("p ADS", "p_static_ind_pa", kpa)?,
                     ],
-                ),
+                )
+                .legend(out_side),
                 plot::Panel::new(
                     plot::Axis::new("dynamic pressure (kPa)"),
                     vec![
                         series("q 6-DOF", "qbar_pa", kpa)?,
                         series("q ADS", "qbar_ind_pa", kpa)?,
                     ],
-                ),
+                )
+                .legend(out_side),
                 plot::Panel::new(
                     plot::Axis::new("vane source"),
                     vec![
                         series("0 both, 1 left, 2 right, 3 reference", "vane_source", 1.0)?,
                         series("isolated (1 left, 2 right)", "vane_isolated", 1.0)?,
                     ],
-                ),
+                )
+                // Long labels: inside, where the steps leave a corner free.
+                .legend(plot::LegendPosition::Auto),
             ],
-            format!("Air data of {} (6-DOF and ADS computed)", run_dir.display()),
+            "Air data (6-DOF and ADS computed)",
         )
     } else {
-        (
-            time_history_panels(&series)?,
-            format!("Time histories of {}", run_dir.display()),
-        )
+        (time_history_panels(&series)?, "Time histories")
     };
-    let height = if air_data { 1200 } else { 1400 };
+    // The title names the scenario and its seed, the subtitle the condition flown; a run
+    // directory without its scenario.toml is named by its path.
+    let sc_path = run_dir.join("scenario.toml");
+    let (title, subtitle) = if sc_path.is_file() {
+        let sc = sim::Scenario::from_toml(&read_text(&sc_path)?, &sc_path.display().to_string())?;
+        (
+            format!("{what}: {}, seed {}", sc.name, sc.sim.seed),
+            sc.condition(),
+        )
+    } else {
+        (format!("{what}: {}", run_dir.display()), String::new())
+    };
+    // The first wake contact, when it falls in the plotted window.
+    let rows = ts.rows.iter().map(Vec::as_slice);
+    let x_marks = sim::record::first_wake_contact_s(&ts.names, rows)
+        .filter(|t| x.first().is_some_and(|a| t >= a) && x.last().is_some_and(|b| t <= b))
+        .map(|t| vec![plot::XMark::new(t, format!("first wake contact, {t:.2} s"))])
+        .unwrap_or_default();
+    let height = if air_data { 1200 } else { 1500 };
     let fig = plot::StackedPlot {
-        canvas: plot::Canvas::new(1000, height).title(title),
-        x_axis: plot::Axis::new("time (s)"),
+        canvas: plot::Canvas::new(1000, height)
+            .title(title)
+            .subtitle(subtitle),
+        x_axis: plot::Axis::new("time (s)").margin_pct(0.0),
         panels,
+        x_marks,
     };
     let png = fig.render().context("plot")?.png;
     write_atomic(out, &png)?;
@@ -106,49 +133,51 @@ pub fn plot_run(
     Ok(())
 }
 
-/// The seed's figure 6 time histories.
+/// The seed's figure 6 time histories, with the control surfaces.
 fn time_history_panels(
     series: &dyn Fn(&str, &str, f64) -> Result<plot::Series>,
 ) -> Result<Vec<plot::Panel>> {
     let deg = 180.0 / std::f64::consts::PI;
+    let panel = |label: &str, s: Vec<plot::Series>| {
+        plot::Panel::new(plot::Axis::new(label), s).legend(plot::LegendPosition::Outside)
+    };
     Ok(vec![
-        plot::Panel::new(
-            plot::Axis::new("bank φ (deg)"),
-            vec![series("φ", "phi_rad", deg)?],
-        ),
-        plot::Panel::new(
-            plot::Axis::new("rates (deg/s)"),
+        panel("bank φ (deg)", vec![series("φ", "phi_rad", deg)?]),
+        panel(
+            "rates (deg/s)",
             vec![
                 series("p", "p_radps", deg)?,
                 series("q", "q_radps", deg)?,
                 series("r", "r_radps", deg)?,
             ],
         ),
-        plot::Panel::new(
-            plot::Axis::new("α (deg)"),
+        panel(
+            "α (deg)",
             vec![
                 series("α true", "alpha_rad", deg)?,
                 series("α indicated", "alpha_ind_rad", deg)?,
             ],
         ),
-        plot::Panel::new(
-            plot::Axis::new("β (deg)"),
+        panel(
+            "β (deg)",
             vec![
                 series("β true", "beta_rad", deg)?,
                 series("β indicated", "beta_ind_rad", deg)?,
             ],
         ),
-        plot::Panel::new(
-            plot::Axis::new("load factor (g)"),
+        panel(
+            "surfaces (deg)",
+            vec![
+                series("δe elevator", "elevator_rad", deg)?,
+                series("δa aileron", "aileron_rad", deg)?,
+                series("δr rudder", "rudder_rad", deg)?,
+            ],
+        ),
+        panel(
+            "load factor (g)",
             vec![series("nz", "nz_g", 1.0)?, series("ny", "ny_g", 1.0)?],
         ),
-        plot::Panel::new(
-            plot::Axis::new("wake Cl"),
-            vec![series("induced Cl", "wake_cl", 1.0)?],
-        ),
-        plot::Panel::new(
-            plot::Axis::new("height (m)"),
-            vec![series("h", "h_m", 1.0)?],
-        ),
+        panel("wake Cl", vec![series("induced Cl", "wake_cl", 1.0)?]),
+        panel("height (m)", vec![series("h", "h_m", 1.0)?]),
     ])
 }

@@ -19,7 +19,7 @@ pub struct RenderArgs {
     /// Output PNG for a single frame.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Render a frame every S seconds into --out-dir instead.
+    /// Render a frame every S seconds into --out-dir instead (a progress bar on the terminal).
     #[arg(long)]
     pub every_s: Option<f64>,
     /// Directory for --every-s frames (frame_00000.png, ...).
@@ -130,6 +130,17 @@ pub fn render(args: RenderArgs) -> Result<()> {
             std::fs::create_dir_all(&dir)
                 .with_context(|| format!("cannot create {}", dir.display()))?;
             let end = ts.rows.last().map(|r| r[0]).unwrap_or(0.0);
+            // Frames at 0, every, 2 every, ... up to the last row (the loop's own test decides;
+            // the count only sizes the progress bar).
+            let frames = (end.max(0.0) / every + 1e-9).floor() as u64 + 1;
+            let bar = indicatif::ProgressBar::new(frames);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} frames, {per_sec}, ETA {eta}",
+                )
+                .context("the progress bar's template")?
+                .progress_chars("=> "),
+            );
             let mut k = 0u64;
             loop {
                 let t = k as f64 * every;
@@ -141,7 +152,9 @@ pub fn render(args: RenderArgs) -> Result<()> {
                 let png = renderer.render_rgba(&state)?.to_png()?;
                 write_atomic(&dir.join(format!("frame_{k:05}.png")), &png)?;
                 k += 1;
+                bar.set_position(k);
             }
+            bar.finish_and_clear();
             println!("wrote {k} frames to {}", dir.display());
         }
         (None, Some(at)) => {

@@ -1,5 +1,7 @@
 //! `wakesim wake-map`: the wake's induced loads over the c.g.'s lateral and vertical offset from
-//! the chosen vortex (the physics is `sim::wake_map`); this writes the CSV and the heat map.
+//! the chosen vortex (the physics is `sim::wake_map`); this writes the CSV and one heat map per
+//! moment: rolling (`wake_map_cl.png`), pitching (`wake_map_cm.png`) and yawing
+//! (`wake_map_cn.png`).
 
 use crate::configs::load_scenario;
 use crate::motion_cmd::write_atomic;
@@ -13,9 +15,33 @@ pub struct WakeMapArgs<'a> {
     pub points: usize,
 }
 
+/// The maps written: file name, what the coefficient is, its colour bar label, its rows.
+type MapOf = fn(&sim::wake_map::WakeMap) -> Vec<Vec<f64>>;
+const MAPS: [(&str, &str, &str, MapOf); 3] = [
+    (
+        "wake_map_cl.png",
+        "Induced rolling moment coefficient",
+        "wake_cl (roll, q S b)",
+        sim::wake_map::WakeMap::cl_rows,
+    ),
+    (
+        "wake_map_cm.png",
+        "Induced pitching moment coefficient",
+        "wake_cm (pitch, q S c-bar)",
+        sim::wake_map::WakeMap::cm_rows,
+    ),
+    (
+        "wake_map_cn.png",
+        "Induced yawing moment coefficient",
+        "wake_cn (yaw, q S b)",
+        sim::wake_map::WakeMap::cn_rows,
+    ),
+];
+
 pub fn wake_map(a: WakeMapArgs) -> Result<()> {
     let sc = load_scenario(a.scenario)?;
     let name = sc.name.clone();
+    let (aircraft, ias_kt) = (sc.aircraft.clone(), sc.initial.ias_kt);
     let mut mapper = sim::wake_map::WakeMapper::new(sc).with_context(|| {
         format!("wake map of `{name}` (give a scenario with an [encounter] with --scenario, e.g. table5-g1500-r15-300ft)")
     })?;
@@ -26,30 +52,41 @@ pub fn wake_map(a: WakeMapArgs) -> Result<()> {
     let elapsed = started.elapsed();
     std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     write_atomic(&a.out.join("wake_map.csv"), map.csv().as_bytes())?;
-    let side = map.side;
+    let side = match map.side {
+        wake::VortexSide::Left => "left",
+        wake::VortexSide::Right => "right",
+    };
+    // The map holds the scenario's trim state (no random draw), so the condition is the trim,
+    // the vortex and its strength.
+    let condition = format!(
+        "{aircraft} trimmed at {ias_kt:.0} kt IAS, wings level along the vortex axis; {side} vortex, \
+         Γ0 {:.1} m²/s, cores {:.1} m apart",
+        map.gamma_m2ps, map.spacing_m
+    );
     // Heat map axes: the c.g.'s offset; the chosen core is at (0, 0), the other one where the
     // c.g. would sit on it.
-    let hm = plot::HeatMap {
-        canvas: plot::Canvas::new(960, 720).title(format!(
-            "Induced rolling moment coefficient, {} ({:?} vortex, Gamma0 {:.1} m^2/s)",
-            map.scenario_name, side, map.gamma_m2ps
-        )),
-        x_label: "c.g. offset right of the core, dy (m)".into(),
-        y_label: "c.g. height above the core, -dz (m)".into(),
-        x_range: (-a.half_width_m, a.half_width_m),
-        y_range: (-a.half_width_m, a.half_width_m),
-        z: map.cl_rows(),
-        z_label: "Cl (roll)".into(),
-        marks: vec![
-            plot::Mark::new(0.0, 0.0, format!("{side:?} core")),
-            plot::Mark::new(map.other_core_dy_m(), 0.0, "other core"),
-        ],
-        ..Default::default()
-    };
-    let png = hm.render().context("heat map")?.png;
-    write_atomic(&a.out.join("wake_map.png"), &png)?;
+    for (file, what, z_label, rows) in MAPS {
+        let hm = plot::HeatMap {
+            canvas: plot::Canvas::new(960, 720)
+                .title(format!("{what}: {}", map.scenario_name))
+                .subtitle(condition.clone()),
+            x_label: "c.g. offset right of the core, dy (m)".into(),
+            y_label: "c.g. height above the core, -dz (m)".into(),
+            x_range: (-a.half_width_m, a.half_width_m),
+            y_range: (-a.half_width_m, a.half_width_m),
+            z: rows(&map),
+            z_label: z_label.into(),
+            marks: vec![
+                plot::Mark::new(0.0, 0.0, format!("{side} core")),
+                plot::Mark::new(map.other_core_dy_m(), 0.0, "other core"),
+            ],
+            ..Default::default()
+        };
+        let png = hm.render().with_context(|| format!("heat map {file}"))?.png;
+        write_atomic(&a.out.join(file), &png)?;
+    }
     println!(
-        "{n} x {n} wake map in {:.3} s: wrote {}/wake_map.csv and wake_map.png",
+        "{n} x {n} wake map in {:.3} s: wrote {}/wake_map.csv, wake_map_cl.png, wake_map_cm.png and wake_map_cn.png",
         elapsed.as_secs_f64(),
         a.out.display(),
         n = map.points
