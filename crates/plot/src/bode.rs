@@ -79,6 +79,9 @@ pub struct BodePlot {
     pub points_label: String,
 }
 
+/// The phases drawn for one series' line and points (`None`: as given).
+type DrawnPhases = (Option<Vec<f64>>, Option<Vec<f64>>);
+
 /// Grey of the legend rows that explain lines and points (they apply to every series).
 const KEY_COLOR: Rgb = Rgb(0x50, 0x50, 0x50);
 
@@ -180,7 +183,7 @@ impl BodePlot {
             });
         }
         // Phases as drawn, per series: (line, points).
-        let mut phases: Vec<(Option<Vec<f64>>, Option<Vec<f64>>)> = Vec::new();
+        let mut phases: Vec<DrawnPhases> = Vec::new();
         for (i, s) in self.series.iter().enumerate() {
             let what = crate::line::series_what("", i, &s.name);
             if s.line.is_none() && s.points.is_none() {

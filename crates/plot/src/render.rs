@@ -135,8 +135,6 @@ impl Layer<'_> {
     }
 }
 
-/// One legend row.
-
 /// One legend row: its text and what is drawn beside it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct LegendEntry {
@@ -260,12 +258,13 @@ fn axis_range(axis: &Axis, ext: Extent) -> (f64, f64) {
     }
 }
 
-/// Resolves an axis (range and ticks) for a length in pixels.
+/// Resolves an axis (range and ticks) for a length in pixels: labelled ticks about
+/// `spacing_px` apart, never closer than `min_room_px`.
 fn resolve_axis(
     axis: &Axis,
     ext: Extent,
     len_px: f64,
-    spacing_px: f64,
+    (spacing_px, min_room_px): (f64, f64),
     family: StepFamily,
 ) -> AxisCoord {
     let (lo, hi) = axis_range(axis, ext);
@@ -277,11 +276,27 @@ fn resolve_axis(
     let ticks = match axis.scale {
         Scale::Linear => {
             // A user step too fine for the range falls back to an automatic one.
-            let step = axis
+            if let Some(step) = axis
                 .tick_step
                 .filter(|s| (hi - lo) / s <= ticks::MAX_TICKS as f64)
-                .unwrap_or_else(|| ticks::linear_step(lo, hi, len_px, spacing_px, family));
-            ticks::linear_ticks(lo, hi, step)
+            {
+                ticks::linear_ticks(lo, hi, step)
+            } else {
+                let mut step = ticks::linear_step(lo, hi, len_px, spacing_px, family);
+                let mut t = ticks::linear_ticks(lo, hi, step);
+                // A fitted range need not end on a tick: take the next finer round step
+                // while fewer than three ticks fall inside and the labels still have room.
+                for _ in 0..3 {
+                    let finer = ticks::nice_step(step * 0.45, family);
+                    let room = len_px * finer / (hi * 0.5 - lo * 0.5) / 2.0;
+                    if t.len() >= 3 || finer >= step || room.is_nan() || room < min_room_px {
+                        break;
+                    }
+                    step = finer;
+                    t = ticks::linear_ticks(lo, hi, step);
+                }
+                t
+            }
         }
         Scale::Log10 => {
             let max_labels = (len_px / spacing_px.max(1.0)).floor().max(1.0) as usize;
@@ -536,12 +551,14 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
             .enumerate()
             .map(|(i, panel)| {
                 let rect = layout.rects[i];
-                let mut g: Vec<Geom> = panel
-                    .layers
-                    .iter()
-                    .map(|l| build_geom(l, &rect, &layout.x.map, &layout.ys[i].map))
-                    .collect();
-                g.extend(x_mark_geoms(&x_marks, &rect, &layout.x.map));
+                // Marks first, so that the data are drawn over them.
+                let mut g = x_mark_geoms(&x_marks, &rect, &layout.x.map);
+                g.extend(
+                    panel
+                        .layers
+                        .iter()
+                        .map(|l| build_geom(l, &rect, &layout.x.map, &layout.ys[i].map)),
+                );
                 g
             })
             .collect();
@@ -577,7 +594,8 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
     {
         let root: Area<'_> = BitMapBackend::with_buffer(&mut raster.buf, phys).into_drawing_area();
         root.fill(&rgb(Rgb::WHITE)).map_err(draw_err)?;
-        draw_titles(&root, canvas, &m)?;
+        // An equal-aspect plot area shrunk in height is centred; its titles move down with it.
+        draw_titles(&root, canvas, &m, layout.shrink.1)?;
         let n = spec.panels.len();
         let ylabel_fs = {
             let mut fs = m.label_fs;
@@ -733,9 +751,14 @@ pub(crate) fn colorbar_reserve(
 }
 
 /// Title and subtitle, centred at the top.
-fn draw_titles(root: &Area<'_>, canvas: &Canvas, m: &Metrics) -> Result<(), PlotError> {
+fn draw_titles(
+    root: &Area<'_>,
+    canvas: &Canvas,
+    m: &Metrics,
+    shift_px: f64,
+) -> Result<(), PlotError> {
     let w = f64::from(canvas.width_px);
-    let mut y = m.pad;
+    let mut y = m.pad + shift_px;
     for (text, fs0) in [
         (&canvas.title, m.title_fs),
         (&canvas.subtitle, m.subtitle_fs),
@@ -816,12 +839,12 @@ fn lay_out(
     }
 
     // Y axes and the label area left of the plot areas.
-    let y_spacing = 3.5 * f;
+    let (y_spacing, y_room) = (3.0 * f, 1.7 * f);
     let mut ys: Vec<AxisCoord> = spec
         .panels
         .iter()
         .zip(y_exts)
-        .map(|(p, e)| resolve_axis(p.y_axis, *e, plot_h, y_spacing, p.y_family))
+        .map(|(p, e)| resolve_axis(p.y_axis, *e, plot_h, (y_spacing, y_room), p.y_family))
         .collect();
     let mut max_yw: f64 = 0.0;
     for y in &ys {
@@ -854,13 +877,7 @@ fn lay_out(
         if plot_w < min_area {
             return Err(too_small(plot_w, plot_h));
         }
-        let mut spacing = 6.0 * f;
-        let mut res = resolve_axis(spec.x_axis, *x_ext, plot_w, spacing, spec.x_family);
-        let lw = max_label_width(&res.ticks, f)?;
-        if lw + 1.5 * f > spacing {
-            spacing = lw + 1.5 * f;
-            res = resolve_axis(spec.x_axis, *x_ext, plot_w, spacing, spec.x_family);
-        }
+        let res = resolve_x(spec, x_ext, plot_w, f)?;
         let left = margin_left + ylabel_w;
         let rect = PixelRect {
             left_px: left,
@@ -901,19 +918,12 @@ fn lay_out(
                 shrink.1 = ((plot_h - h) / 2.0).floor();
                 plot_h -= 2.0 * shrink.1;
             }
-            let lw = max_label_width(&x.ticks, f)?;
-            x = resolve_axis(
-                spec.x_axis,
-                *x_ext,
-                plot_w,
-                (6.0 * f).max(lw + 1.5 * f),
-                spec.x_family,
-            );
+            x = resolve_x(spec, x_ext, plot_w, f)?;
             ys[0] = resolve_axis(
                 spec.panels[0].y_axis,
                 y_exts[0],
                 plot_h,
-                y_spacing,
+                (y_spacing, y_room),
                 spec.panels[0].y_family,
             );
         }
@@ -943,6 +953,55 @@ fn lay_out(
         ys,
         rects,
     })
+}
+
+/// The x axis for a plot width: labelled ticks about six font sizes apart, or further when
+/// the labels are wide, never so close that neighbouring labels touch.
+fn resolve_x(
+    spec: &FigureSpec<'_>,
+    x_ext: &Extent,
+    plot_w: f64,
+    f: f64,
+) -> Result<AxisCoord, PlotError> {
+    let spacing = 6.0 * f;
+    let coarse = resolve_axis(
+        spec.x_axis,
+        *x_ext,
+        plot_w,
+        (spacing, spacing),
+        spec.x_family,
+    );
+    let lw = max_label_width(&coarse.ticks, f)?;
+    let spacing = spacing.max(lw + 1.5 * f);
+    let res = resolve_axis(
+        spec.x_axis,
+        *x_ext,
+        plot_w,
+        (spacing, lw + 1.2 * f),
+        spec.x_family,
+    );
+    // Finer ticks may need more decimals: keep them only if their labels still fit.
+    let labelled: Vec<f64> = res
+        .ticks
+        .iter()
+        .filter(|t| t.label.is_some())
+        .filter_map(|t| res.map.frac(t.value))
+        .collect();
+    let gap = labelled
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs() * plot_w)
+        .fold(f64::INFINITY, f64::min);
+    if max_label_width(&res.ticks, f)? + 0.8 * f <= gap {
+        Ok(res)
+    } else {
+        Ok(resolve_axis(
+            spec.x_axis,
+            *x_ext,
+            plot_w,
+            (spacing, spacing),
+            spec.x_family,
+        ))
+    }
 }
 
 /// Vertical lines of the x marks inside `rect`.

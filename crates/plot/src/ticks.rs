@@ -106,7 +106,7 @@ pub(crate) fn fit_linear(lo: f64, hi: f64, margin_frac: f64) -> (f64, f64) {
 /// decades added on each side (a single value gets half a decade each way).
 pub(crate) fn fit_log(lo: f64, hi: f64, margin_frac: f64) -> (f64, f64) {
     let (mut a, mut b) = (lo.log10(), hi.log10());
-    if !(b - a > 1e-9) {
+    if b - a <= 1e-9 || (b - a).is_nan() {
         a -= 0.5;
         b += 0.5;
     }
@@ -335,7 +335,6 @@ impl plotters::coord::ranged1d::Ranged for AxisCoord {
 }
 
 #[cfg(test)]
-
 mod tests {
     use super::*;
 

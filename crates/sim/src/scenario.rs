@@ -234,7 +234,7 @@ impl Scenario {
                 if let Some(h) = e.encounter_height_m {
                     enc.push_str(&format!(" at {h:.0} m"));
                 } else if let Some(t) = e.encounter_time_s {
-                    enc.push_str(&format!(" at {t} s"));
+                    enc.push_str(&format!(" reached at t = {t} s"));
                 }
                 parts.push(enc);
             }

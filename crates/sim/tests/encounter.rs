@@ -281,3 +281,38 @@ fn turbulence_is_deterministic_per_seed() {
     );
     assert!(a.iter().any(|x| x.1.abs() > 1e-3), "no turbulence input");
 }
+
+/// The first recorded row with a wake load (what `wakesim plot` and the campaign's time
+/// histories mark) is the tick the encounter metrics count from, found independently from the
+/// loads themselves; and the condition in the figures' titles names the scenario's values.
+#[test]
+fn first_wake_contact_in_the_recording_is_the_metrics_first_wake_tick() {
+    let mut sc = short_table5();
+    sc.turbulence = None;
+    let condition = sc.condition();
+    let e = sc.encounter.clone().unwrap();
+    for part in [
+        format!("Γ0 {:.1} m²/s", e.gamma0_m2ps.unwrap()),
+        format!("{:.0} kt IAS", sc.initial.ias_kt),
+        "calm air".to_string(),
+        "strip interaction".to_string(),
+    ] {
+        assert!(condition.contains(&part), "{condition:?} names {part:?}");
+    }
+    let (sim, v) = fly(sc, 25.0);
+    let names: Vec<&str> = sim::record::COLUMNS.iter().map(|(n, _)| *n).collect();
+    let rows: Vec<Vec<f64>> = v
+        .iter()
+        .map(|s| sim::record::COLUMNS.iter().map(|(_, f)| f(s)).collect())
+        .collect();
+    let t = sim::record::first_wake_contact_s(&names, rows.iter().map(Vec::as_slice));
+    let expected = sim.metrics.first_wake_t_s.expect("the wake is met");
+    assert_eq!(t, Some(expected));
+    // Before it, every wake load is zero; the recording without its load columns has none.
+    let before = rows.iter().filter(|r| r[0] < expected).count();
+    assert!(before > 100, "{before} rows before the contact");
+    assert_eq!(
+        sim::record::first_wake_contact_s(&names[..5], rows.iter().map(Vec::as_slice)),
+        None
+    );
+}

@@ -114,9 +114,19 @@ pub fn plot_run(
     };
     // The first wake contact, when it falls in the plotted window.
     let rows = ts.rows.iter().map(Vec::as_slice);
+    let start_s = t.first().copied().unwrap_or(0.0);
     let x_marks = sim::record::first_wake_contact_s(&ts.names, rows)
         .filter(|t| x.first().is_some_and(|a| t >= a) && x.last().is_some_and(|b| t <= b))
-        .map(|t| vec![plot::XMark::new(t, format!("first wake contact, {t:.2} s"))])
+        .map(|t| {
+            // An untruncated far field acts from the first tick: say so rather than call the
+            // start a contact.
+            let label = if t <= start_s {
+                format!("wake loads from the start, {t:.2} s")
+            } else {
+                format!("first wake contact, {t:.2} s")
+            };
+            vec![plot::XMark::new(t, label)]
+        })
         .unwrap_or_default();
     let height = if air_data { 1200 } else { 1500 };
     let fig = plot::StackedPlot {
