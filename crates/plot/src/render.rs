@@ -542,9 +542,19 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
     // outside.
     let mut reserve = 0.0;
     let mut attempt = 0;
-    let (layout, geoms, legend_at) = loop {
+    // Set when the canvas has no room for legends outside: those are left out.
+    let mut no_room = false;
+    let (layout, geoms, mut legend_at) = loop {
         attempt += 1;
-        let layout = lay_out(spec, &m, &x_ext, &y_exts, reserve)?;
+        let layout = match lay_out(spec, &m, &x_ext, &y_exts, reserve) {
+            Ok(l) => l,
+            Err(PlotError::TooSmall { .. }) if reserve > 0.0 => {
+                no_room = true;
+                reserve = 0.0;
+                lay_out(spec, &m, &x_ext, &y_exts, reserve)?
+            }
+            Err(e) => return Err(e),
+        };
         let geoms: Vec<Vec<Geom>> = spec
             .panels
             .iter()
@@ -580,12 +590,19 @@ pub(crate) fn render(spec: &FigureSpec<'_>) -> Result<Rendered, PlotError> {
         } else {
             0.0
         };
-        if need > reserve && attempt < 3 {
+        if need > reserve && attempt < 3 && !no_room {
             reserve = need;
             continue;
         }
         break (layout, geoms, legend_at);
     };
+    // A legend outside needs its width reserved; one that did not get it is left out rather
+    // than drawn over the data.
+    for (at, b) in legend_at.iter_mut().zip(&boxes) {
+        if *at == LegendAt::Outside && b.is_none_or(|(bw, _)| bw + m.pad > reserve) {
+            *at = LegendAt::None;
+        }
+    }
 
     // Draw.
     let mut raster = Raster::new(canvas.width_px, canvas.height_px)?;

@@ -170,7 +170,8 @@ impl Marker {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
     /// Inside the plot area, in the first corner it covers no drawn data in (upper right,
-    /// upper left, lower right, lower left); outside at the right when every corner would.
+    /// upper left, lower right, lower left); outside at the right when every corner would
+    /// (and left out when the canvas has no room for it there).
     #[default]
     Auto,
     /// Upper right corner.

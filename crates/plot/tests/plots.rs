@@ -935,3 +935,27 @@ fn x_marks_cross_every_panel_and_skip_outside_the_range() {
         assert!(!img.any_near((x6, (f.area.top_px + f.area.bottom_px) / 2.0), 3, reddish));
     }
 }
+
+#[test]
+fn a_legend_without_room_outside_is_left_out_not_an_error() {
+    // Small canvas, no free corner, a long label: the plot renders, without the legend.
+    let x: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
+    let y: Vec<f64> = x.iter().map(|v| 5.0 + 4.9 * (v * 9.0).sin()).collect();
+    let plot = LinePlot {
+        canvas: Canvas::new(260, 160),
+        x_axis: Axis::new("x").range(0.0, 10.0),
+        y_axis: Axis::new("y").range(0.0, 10.0),
+        series: vec![
+            Series::new("a rather long legend label for this canvas", x, y).color(Rgb::RED),
+        ],
+        legend: LegendPosition::Auto,
+    };
+    let r = plot.render().expect("renders without its legend");
+    let img = Image::decode(&r.png);
+    assert_eq!((img.w, img.h), (260, 160));
+    let a = r.panels[0].area;
+    assert!(
+        img.count_in((a.right_px + 2.0, a.top_px, 260.0, a.bottom_px), dark) == 0,
+        "no legend text beside the plot"
+    );
+}
