@@ -173,10 +173,15 @@ fn wake_map_writes_csv_and_png_with_the_right_signs() {
         })
         .unwrap();
     assert!(mid[7] > 0.0, "cz midway {}", mid[7]);
-    assert_eq!(
-        &fs::read(d.path().join("m/wake_map.png")).unwrap()[1..4],
-        b"PNG"
-    );
+    // One heat map per moment: roll, pitch, yaw.
+    for m in ["cl", "cm", "cn"] {
+        let png = fs::read(d.path().join(format!("m/wake_map_{m}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "wake_map_{m}.png");
+        // Width and height from the IHDR chunk.
+        let be = |k: usize| u32::from_be_bytes([png[k], png[k + 1], png[k + 2], png[k + 3]]);
+        assert_eq!((be(16), be(20)), (960, 720), "wake_map_{m}.png size");
+    }
+    assert!(stdout(&o).contains("wake_map_cm.png"), "{}", stdout(&o));
 }
 
 #[test]
@@ -405,4 +410,74 @@ fn safe_replaces_its_own_output_and_refuses_a_directory_holding_anything_else() 
     let o = wakesim(d.path(), &["safe", "--out", "t", "--rate-hz", "1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!d.path().join("t").exists());
+}
+
+#[test]
+fn render_and_plot_refuse_times_outside_the_recording_and_leave_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    let o = wakesim(d.path(), &["run", "--duration-s", "2", "--out", "r"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for args in [
+        &["render", "r", "--at-s", "99", "--out", "a.png"][..],
+        &["render", "r", "--at-s", "NaN", "--out", "a.png"],
+        &["render", "r", "--at-s", "-1", "--out", "a.png"],
+        &["render", "r", "--every-s", "0", "--out-dir", "frames"],
+        &["plot", "r", "--out", "p.png", "--from-s", "NaN"],
+        &["plot", "r", "--out", "p.png", "--to-s", "50"],
+        &[
+            "plot", "r", "--out", "p.png", "--from-s", "1.5", "--to-s", "0.5",
+        ],
+    ] {
+        let o = wakesim(d.path(), args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("expected"), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+    for f in ["a.png", "frames", "p.png"] {
+        assert!(!d.path().join(f).exists(), "{f} left behind");
+    }
+    // The frame directory is staged: an earlier one is replaced, a foreign one refused.
+    let o = wakesim(
+        d.path(),
+        &[
+            "render",
+            "r",
+            "--every-s",
+            "1",
+            "--out-dir",
+            "frames",
+            "--size",
+            "64x48",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.path().join("frames/frame_00002.png").exists());
+    fs::write(d.path().join("frames/notes.txt"), "mine").unwrap();
+    let o = wakesim(
+        d.path(),
+        &[
+            "render",
+            "r",
+            "--every-s",
+            "1",
+            "--out-dir",
+            "frames",
+            "--size",
+            "64x48",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("notes.txt"), "{}", stderr(&o));
+    // wake-map likewise: a second map into its own output replaces it.
+    for _ in 0..2 {
+        let o = wakesim(d.path(), &["wake-map", "--out", "wm", "--points", "5"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    fs::write(d.path().join("wm/keep.txt"), "mine").unwrap();
+    let o = wakesim(d.path(), &["wake-map", "--out", "wm", "--points", "5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        fs::read_to_string(d.path().join("wm/keep.txt")).unwrap(),
+        "mine"
+    );
 }
