@@ -447,11 +447,13 @@ fn render_and_plot_refuse_times_outside_the_recording_and_leave_nothing() {
             "--out-dir",
             "frames",
             "--size",
-            "64x48",
+            "64x64",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(d.path().join("frames/frame_00002.png").exists());
+    // A 2 s run records 0 to 1.995 s: frames at 0 and 1 s.
+    assert!(d.path().join("frames/frame_00001.png").exists());
+    assert!(!d.path().join("frames/frame_00002.png").exists());
     fs::write(d.path().join("frames/notes.txt"), "mine").unwrap();
     let o = wakesim(
         d.path(),
@@ -463,7 +465,7 @@ fn render_and_plot_refuse_times_outside_the_recording_and_leave_nothing() {
             "--out-dir",
             "frames",
             "--size",
-            "64x48",
+            "64x64",
         ],
     );
     assert_eq!(o.status.code(), Some(2));
