@@ -19,7 +19,7 @@ pub struct RenderArgs {
     /// Output PNG for a single frame.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Render a frame every S seconds into --out-dir instead.
+    /// Render a frame every S seconds into --out-dir instead (a progress bar on the terminal).
     #[arg(long)]
     pub every_s: Option<f64>,
     /// Directory for --every-s frames (frame_00000.png, ...).
@@ -99,9 +99,24 @@ impl Timeseries {
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("png.partial");
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    crate::outdir::write_file_atomic(path, bytes)
+}
+
+/// A time option (`--at-s`, `--every-s`) checked against the recording: finite, and for
+/// `--at-s` within the recorded span (a moment after the end used to render the last row, NaN
+/// the first).
+fn check_time(opt: &str, t: f64, end_s: f64, within: bool) -> Result<()> {
+    if !t.is_finite() || t < 0.0 || (within && t > end_s + 1e-9) || (!within && t <= 0.0) {
+        bail!(
+            "{opt} {t}: expected {} (the recording spans 0 to {end_s} s)",
+            if within {
+                "a time within the recording"
+            } else {
+                "a positive number of seconds"
+            }
+        );
+    }
+    Ok(())
 }
 
 pub fn render(args: RenderArgs) -> Result<()> {
@@ -123,15 +138,27 @@ pub fn render(args: RenderArgs) -> Result<()> {
         "cannot start the cockpit renderer (`wakesim run`, `plot` and `wake-map` need no graphics driver)",
     )?;
     let status = |t: f64| format!("replay of {} at {t:.2} s", args.run_dir.display());
+    let end = ts.rows.last().map(|r| r[0]).unwrap_or(0.0);
     match (args.every_s, args.at_s) {
         (Some(every), _) => {
-            if !(every.is_finite() && every > 0.0) {
-                bail!("--every-s {every}: expected a positive number of seconds");
-            }
+            check_time("--every-s", every, end, false)?;
             let dir = args.out_dir.context("--every-s needs --out-dir DIR")?;
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-            let end = ts.rows.last().map(|r| r[0]).unwrap_or(0.0);
+            // The frames go into a hidden sibling, renamed into place when all are written; an
+            // earlier frame directory is replaced, a directory holding anything else refused.
+            let pending = crate::outdir::PendingDir::create_replacing(&dir, |n| {
+                n.starts_with("frame_") && n.ends_with(".png")
+            })?;
+            // Frames at 0, every, 2 every, ... up to the last row (the loop's own test decides;
+            // the count only sizes the progress bar).
+            let frames = (end.max(0.0) / every + 1e-9).floor() as u64 + 1;
+            let bar = indicatif::ProgressBar::new(frames);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} frames, {per_sec}, ETA {eta}",
+                )
+                .context("the progress bar's template")?
+                .progress_chars("=> "),
+            );
             let mut k = 0u64;
             loop {
                 let t = k as f64 * every;
@@ -141,13 +168,17 @@ pub fn render(args: RenderArgs) -> Result<()> {
                 let i = ts.row_at(t);
                 let state = view.state(&cols.tick(&ts.rows[i]), status(ts.rows[i][0]));
                 let png = renderer.render_rgba(&state)?.to_png()?;
-                write_atomic(&dir.join(format!("frame_{k:05}.png")), &png)?;
+                write_atomic(&pending.path(&format!("frame_{k:05}.png")), &png)?;
                 k += 1;
+                bar.set_position(k);
             }
+            bar.finish_and_clear();
+            pending.commit()?;
             outln!("wrote {k} frames to {}", dir.display());
         }
         (None, Some(at)) => {
             let out = args.out.context("--at-s needs --out FILE.png")?;
+            check_time("--at-s", at, end, true)?;
             let i = ts.row_at(at);
             let state = view.state(&cols.tick(&ts.rows[i]), status(ts.rows[i][0]));
             let png = renderer.render_rgba(&state)?.to_png()?;
