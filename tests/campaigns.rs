@@ -184,6 +184,7 @@ fn sweep_and_campaign_fly_pilot_model_agree_run_by_run() {
             "roll_control_ratio",
             "alt_loss_m",
             "min_h_m",
+            "time_to_wings_level_s",
         ] {
             let csv = f[col(m)];
             let json = &res["metrics"][m];
@@ -194,6 +195,59 @@ fn sweep_and_campaign_fly_pilot_model_agree_run_by_run() {
                     json.as_f64(),
                     Some(csv.parse::<f64>().unwrap()),
                     "run {index} {m}: result.json {json} vs results.csv {csv}"
+                );
+            }
+        }
+        // The time to wings level recomputed here from the run's recorded time series (first
+        // row with a wake load, then the last row outside the campaign's 5 deg settle band).
+        let ts = fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+        let mut rows = ts.lines();
+        let names: Vec<&str> = rows.next().unwrap().split(',').collect();
+        let at = |n: &str| names.iter().position(|h| *h == n).unwrap();
+        let (t_i, phi_i) = (at("t_s"), at("phi_rad"));
+        let loads: Vec<usize> = [
+            "wake_l_n_m",
+            "wake_m_n_m",
+            "wake_n_n_m",
+            "wake_fx_n",
+            "wake_fy_n",
+            "wake_fz_n",
+        ]
+        .iter()
+        .map(|n| at(n))
+        .collect();
+        let mut contact: Option<f64> = None;
+        let (mut left, mut back_in, mut last_out) = (false, None::<f64>, false);
+        for r in rows {
+            let v: Vec<&str> = r.split(',').collect();
+            let t: f64 = v[t_i].parse().unwrap();
+            if contact.is_none() && loads.iter().any(|&k| v[k].parse::<f64>().unwrap() != 0.0) {
+                contact = Some(t);
+            }
+            if contact.is_some() {
+                let out = v[phi_i].parse::<f64>().unwrap().to_degrees().abs() >= 5.0;
+                if out {
+                    left = true;
+                    back_in = None;
+                } else if back_in.is_none() {
+                    back_in = Some(t);
+                }
+                last_out = out;
+            }
+        }
+        let expected = match (contact, left, last_out) {
+            (None, ..) | (Some(_), true, true) => None,
+            (Some(_), false, _) => Some(0.0),
+            (Some(t0), true, false) => back_in.map(|t| t - t0),
+        };
+        let csv = f[col("time_to_wings_level_s")];
+        match expected {
+            None => assert!(csv.is_empty(), "run {index}: {csv}, expected none"),
+            Some(e) => {
+                let got: f64 = csv.parse().unwrap();
+                assert!(
+                    (got - e).abs() < 1e-9,
+                    "run {index}: {got} vs {e} from the time series"
                 );
             }
         }

@@ -338,11 +338,27 @@ const UNMANNED_METRICS: &[(Option<CriterionMetric>, &str, &str, &str)] = &[
         "Lowest c.g. height (m)",
         "lowest height",
     ),
+    (
+        None,
+        "unmanned_time_to_wings_level",
+        "Time to wings level after the first contact (s)",
+        "time to wings level",
+    ),
 ];
 
 /// Getters in the order of [`UNMANNED_METRICS`].
-const UNMANNED_GETTERS: [fn(&RunResult) -> Option<f64>; 5] =
-    [bank, roll_rate, roll_control_ratio, alt_loss, min_height];
+const UNMANNED_GETTERS: [fn(&RunResult) -> Option<f64>; 6] = [
+    bank,
+    roll_rate,
+    roll_control_ratio,
+    alt_loss,
+    min_height,
+    time_to_wings_level,
+];
+
+fn time_to_wings_level(r: &RunResult) -> Option<f64> {
+    r.metrics.time_to_wings_level_s
+}
 
 fn roll_control_ratio(r: &RunResult) -> Option<f64> {
     r.metrics.roll_control_ratio
@@ -973,7 +989,7 @@ fn report_markdown(
         }
         let _ = writeln!(
             s,
-            "\nTheir objective metrics (maximum bank, roll rate, roll control ratio, height lost, lowest height) are plotted against encounter altitude below, with each criterion's threshold dashed red."
+            "\nTheir objective metrics (maximum bank, roll rate, roll control ratio, height lost, lowest height, time to wings level: from the first contact until |bank| stays within the end rules' settle band, `[timing] settle_bank_deg`) are plotted against encounter altitude below, with each criterion's threshold dashed red."
         );
     }
     if let Some(cb) = cb {

@@ -285,6 +285,7 @@ mod tests {
             roll_control_ratio: Some(0.5),
             alt_loss_m: Some(5.0),
             min_h_m: Some(h_m - 5.0),
+            time_to_wings_level_s: Some(4.0),
         }
     }
 

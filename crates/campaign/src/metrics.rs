@@ -32,6 +32,12 @@ pub struct Metrics {
     pub alt_loss_m: Option<f64>,
     /// Lowest c.g. height of the run, m (None for a run of no ticks).
     pub min_h_m: Option<f64>,
+    /// From the first wake contact until |bank| is back within the campaign's wings-level band
+    /// (`[timing] settle_bank_deg`, the band the end rules call "the upset is over") for the
+    /// rest of the run, s; 0 when it never left it; None when the vortex was never felt or the
+    /// run ended outside the band.
+    #[serde(default)]
+    pub time_to_wings_level_s: Option<f64>,
 }
 
 impl Metrics {
@@ -46,6 +52,7 @@ impl Metrics {
             roll_control_ratio: felt.then_some(m.roll_control_ratio),
             alt_loss_m: felt.then_some(m.alt_loss_m),
             min_h_m: m.min_h_m.is_finite().then_some(m.min_h_m),
+            time_to_wings_level_s: if felt { m.time_to_wings_level_s } else { None },
         }
     }
 }
@@ -90,7 +97,8 @@ pub fn metrics_from_timeseries(
         col("wake_cl")?,
         col("flaps_deg")?,
     ];
-    let mut acc = EncounterMetrics::default();
+    let mut acc =
+        EncounterMetrics::with_wings_level_band(scenario.metrics.map(|m| m.wings_level_bank_deg));
     let inertia_inv = sim.params.inertia_inv;
     for (i, line) in lines {
         if line.trim().is_empty() {

@@ -12,7 +12,7 @@ use crate::runner::RunResult;
 use std::fmt::Write;
 
 /// The columns, in order.
-pub const COLUMNS: [&str; 24] = [
+pub const COLUMNS: [&str; 25] = [
     "index",
     "seed",
     "encounter",
@@ -33,6 +33,7 @@ pub const COLUMNS: [&str; 24] = [
     "roll_control_ratio",
     "alt_loss_m",
     "min_h_m",
+    "time_to_wings_level_s",
     "outcome",
     "hazard",
     "duration_s",
@@ -73,7 +74,7 @@ impl Cell {
 
 /// The cells of a run's row, in [`COLUMNS`] order (without the CRC). Empty cells are quantities
 /// that do not apply: no encounter, or a vortex never felt.
-pub fn cells(r: &RunResult) -> [Cell; 23] {
+pub fn cells(r: &RunResult) -> [Cell; 24] {
     let p = &r.plan;
     let m = &r.metrics;
     let e = p.encounter;
@@ -98,6 +99,7 @@ pub fn cells(r: &RunResult) -> [Cell; 23] {
         Cell::F64(m.roll_control_ratio),
         Cell::F64(m.alt_loss_m),
         Cell::F64(m.min_h_m),
+        Cell::F64(m.time_to_wings_level_s),
         Cell::Text(Some(r.outcome.as_str())),
         Cell::Text(Some(r.hazard.as_str())),
         Cell::F64(Some(r.duration_s)),
@@ -123,8 +125,8 @@ pub fn row(r: &RunResult) -> String {
 /// its field's metadata; `crc32` is the CSV row's checksum, so a row can be traced to its line.
 pub fn table(results: &[RunResult], file_metadata: String) -> columnar::Table {
     use columnar::{Column, Values};
-    let rows: Vec<[Cell; 23]> = results.iter().map(cells).collect();
-    let mut columns: Vec<Column> = COLUMNS[..23]
+    let rows: Vec<[Cell; 24]> = results.iter().map(cells).collect();
+    let mut columns: Vec<Column> = COLUMNS[..24]
         .iter()
         .zip(KINDS)
         .enumerate()
@@ -202,11 +204,11 @@ enum Kind {
 }
 
 /// The type of each cell of [`cells`], in order (a test checks they agree).
-const KINDS: [Kind; 23] = {
+const KINDS: [Kind; 24] = {
     use Kind::*;
     [
         U64, U64, Bool, Text, F64, F64, F64, F64, Text, Text, U64, F64, F64, Bool, F64, F64, F64,
-        F64, F64, F64, Text, Text, F64,
+        F64, F64, F64, F64, Text, Text, F64,
     ]
 };
 
@@ -339,8 +341,9 @@ fn parse_row(text: &str, origin: &str, line: usize) -> Result<RunResult> {
         roll_control_ratio: opt_num(17)?,
         alt_loss_m: opt_num(18)?,
         min_h_m: opt_num(19)?,
+        time_to_wings_level_s: opt_num(20)?,
     };
-    if !vortex_met && let Some(i) = (14..=18).find(|&i| !f(i).is_empty()) {
+    if !vortex_met && let Some(i) = (14..=18).chain([20]).find(|&i| !f(i).is_empty()) {
         return Err(err(
             COLUMNS[i],
             "must be empty for a run that never met its vortex".into(),
@@ -349,18 +352,18 @@ fn parse_row(text: &str, origin: &str, line: usize) -> Result<RunResult> {
     Ok(RunResult {
         plan,
         metrics,
-        outcome: Outcome::parse(f(20))
-            .ok_or_else(|| err("outcome", format!("`{}` is not an outcome", f(20))))?,
-        hazard: HazardClass::parse(f(21)).ok_or_else(|| {
+        outcome: Outcome::parse(f(21))
+            .ok_or_else(|| err("outcome", format!("`{}` is not an outcome", f(21))))?,
+        hazard: HazardClass::parse(f(22)).ok_or_else(|| {
             err(
                 "hazard",
                 format!(
                     "`{}`: expected no_encounter, vortex_not_met, nonhazardous or hazardous",
-                    f(21)
+                    f(22)
                 ),
             )
         })?,
-        duration_s: num(22)?,
+        duration_s: num(23)?,
     })
 }
 

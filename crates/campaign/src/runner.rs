@@ -125,6 +125,11 @@ pub fn scenario_for(setup: &RunSetup, plan: &RunPlan) -> Result<Scenario> {
     sc.initial.distance_to_threshold_m = -(along_enc_m - ground_speed_mps * plan.lead_time_s);
     sc.initial.height_offset_m = 0.0;
     sc.initial.lateral_offset_m = 0.0;
+    // The metrics' wings-level band is the end rules' "upset is over" band, so that the time to
+    // wings level and the run's end agree by construction.
+    sc.metrics = Some(sim::MetricSettings {
+        wings_level_bank_deg: setup.campaign.timing.settle_bank_deg,
+    });
     apply_environment(&mut sc, setup, plan)?;
     sc.validate()?;
     Ok(sc)

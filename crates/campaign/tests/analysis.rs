@@ -137,6 +137,7 @@ fn run(
         roll_control_ratio: Some(bank / 20.0),
         alt_loss_m: Some(1.0),
         min_h_m: Some(h_ft * FT_M - 10.0),
+        time_to_wings_level_s: Some(bank / 10.0),
     };
     let hazard = if hazardous {
         HazardClass::Hazardous
@@ -290,6 +291,7 @@ fn unmanned_runs_are_reported_against_the_named_criteria_with_their_sources() {
         max_wake_roll_accel_dps2: None,
         roll_control_ratio: None,
         alt_loss_m: None,
+        time_to_wings_level_s: None,
         ..not_met.result.metrics
     };
     not_met.result.hazard = HazardClass::VortexNotMet;

@@ -285,7 +285,7 @@ fn a_corrupted_row_is_an_error_naming_file_line_and_field() {
         other => panic!("{other}"),
     }
     // A row whose field is not a number (with a matching CRC) names that field.
-    let body = "0,1,true,left,abc,15,0,300,none,vfr,0,5,,true,1,1,,,0,10,continued,hazardous,1";
+    let body = "0,1,true,left,abc,15,0,300,none,vfr,0,5,,true,1,1,,,0,10,4,continued,hazardous,1";
     let row = format!("{body},{:08x}", crc32fast::hash(body.as_bytes()));
     let text2 = format!("{}{row}\n", campaign::results::header());
     let e = campaign::results::parse(&text2, "r.csv")

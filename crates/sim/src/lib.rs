@@ -18,5 +18,5 @@ pub mod wakefield;
 
 pub use inputs::{InputError, InputSchedule};
 pub use runner::{Sim, SimError};
-pub use scenario::{Scenario, ScenarioError, WakeEffects};
+pub use scenario::{MetricSettings, Scenario, ScenarioError, WakeEffects};
 pub use sink::MotionSink;

@@ -263,6 +263,7 @@ impl Sim {
         let mut air_data =
             flight::airdata::AirData::new(&params).map_err(model_error(&scenario, "air data"))?;
         air_data.reset(-aircraft.state.vel_ned_mps().z);
+        let scenario_wings_level_bank_deg = scenario.metrics.map(|m| m.wings_level_bank_deg);
         Ok(Sim {
             air_data,
             flaps_for_strips: t.systems.flaps_deg,
@@ -275,7 +276,7 @@ impl Sim {
             sine_turbulence: sine,
             dryden,
             washout,
-            metrics: EncounterMetrics::default(),
+            metrics: EncounterMetrics::with_wings_level_band(scenario_wings_level_bank_deg),
             aim: None,
         })
     }

@@ -45,6 +45,9 @@ pub struct Scenario {
     /// air data sensors unless switched off.
     #[serde(default, skip_serializing_if = "WakeEffects::is_default")]
     pub wake: WakeEffects,
+    /// Settings of the encounter metrics (absent: the metrics that need one are not computed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<MetricSettings>,
     /// Seed 001 sum-of-sines turbulence and the optional Dryden gust field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub turbulence: Option<Turbulence>,
@@ -204,6 +207,14 @@ pub const MAX_DURATION_S: f64 = 36_000.0;
 pub const MAX_RATE_HZ: f64 = 1000.0;
 /// The slowest simulation rate (`sim.rate_hz`).
 pub const MIN_RATE_HZ: f64 = 50.0;
+
+/// `[metrics]`: what the encounter metrics need beyond the flight itself.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MetricSettings {
+    /// |bank| within this counts as wings level for `time_to_wings_level_s`, deg.
+    pub wings_level_bank_deg: f64,
+}
 
 impl Scenario {
     /// Parse a scenario; `origin` names the file in errors (toml gives line and column).
@@ -401,6 +412,14 @@ impl Scenario {
             i.stabilizer_deg.abs() < 20.0,
             "within +-20 deg",
         )?;
+        if let Some(m) = &self.metrics {
+            check(
+                "metrics.wings_level_bank_deg",
+                m.wings_level_bank_deg,
+                m.wings_level_bank_deg > 0.0 && m.wings_level_bank_deg <= 90.0,
+                "a band in (0, 90] deg",
+            )?;
+        }
         if let Some(a) = &self.aircraft_data {
             a.validate()?;
         }
