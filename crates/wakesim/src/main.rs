@@ -40,6 +40,7 @@ mod plot_cmd;
 mod render_cmd;
 mod run;
 mod sound_cmd;
+mod timeseries;
 mod validate_cmd;
 mod view;
 mod wake_map;

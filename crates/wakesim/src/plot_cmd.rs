@@ -8,9 +8,44 @@
 
 use crate::configs::read_text;
 use crate::motion_cmd::write_atomic;
-use crate::render_cmd::Timeseries;
+use crate::timeseries::{Timeseries, TimeseriesRows};
 use anyhow::{Context, Result, bail};
 use std::path::Path;
+
+/// The columns the time-history figure draws (read from the recording, nothing else is kept).
+const TIME_HISTORY_COLUMNS: &[&str] = &[
+    "phi_rad",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+    "alpha_rad",
+    "alpha_ind_rad",
+    "beta_rad",
+    "beta_ind_rad",
+    "elevator_rad",
+    "aileron_rad",
+    "rudder_rad",
+    "nz_g",
+    "ny_g",
+    "wake_cl",
+    "h_m",
+];
+
+/// The columns the air-data figure draws.
+const AIR_DATA_COLUMNS: &[&str] = &[
+    "alpha_rad",
+    "alpha_ind_rad",
+    "alpha_point_rad",
+    "beta_rad",
+    "beta_ind_rad",
+    "beta_point_rad",
+    "p_static_pa",
+    "p_static_ind_pa",
+    "qbar_pa",
+    "qbar_ind_pa",
+    "vane_source",
+    "vane_isolated",
+];
 
 pub fn plot_run(
     run_dir: &Path,
@@ -20,7 +55,26 @@ pub fn plot_run(
     air_data: bool,
 ) -> Result<()> {
     let path = run_dir.join("timeseries.csv");
-    let ts = Timeseries::parse(&read_text(&path)?, &path.display().to_string())?;
+    for (opt, v) in [("--from-s", from_s), ("--to-s", to_s)] {
+        if let Some(v) = v.filter(|v| !v.is_finite()) {
+            bail!("{opt} {v}: expected a time within the recording");
+        }
+    }
+    // Streamed: only the drawn columns of the rows in the window are kept, so a recording of
+    // any length plots in little memory.
+    let keep = if air_data {
+        AIR_DATA_COLUMNS
+    } else {
+        TIME_HISTORY_COLUMNS
+    };
+    let ts = Timeseries::collect(
+        TimeseriesRows::open(&path)?,
+        Some(keep),
+        (
+            from_s.unwrap_or(f64::NEG_INFINITY),
+            to_s.unwrap_or(f64::INFINITY),
+        ),
+    )?;
     let col = |name: &str| -> Result<Vec<f64>> {
         let k = ts
             .names
@@ -30,10 +84,7 @@ pub fn plot_run(
         Ok(ts.rows.iter().map(|r| r[k]).collect())
     };
     let t = col("t_s")?;
-    let (start, end) = (
-        t.first().copied().unwrap_or(0.0),
-        t.last().copied().unwrap_or(0.0),
-    );
+    let (start, end) = ts.span_s;
     for (opt, v) in [("--from-s", from_s), ("--to-s", to_s)] {
         if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= start && *v <= end)) {
             bail!("{opt} {v}: expected a time within the recording, {start} to {end} s");
@@ -124,10 +175,10 @@ pub fn plot_run(
     } else {
         (format!("{what}: {}", run_dir.display()), String::new())
     };
-    // The first wake contact, when it falls in the plotted window.
-    let rows = ts.rows.iter().map(Vec::as_slice);
-    let start_s = t.first().copied().unwrap_or(0.0);
-    let x_marks = sim::record::first_wake_contact_s(&ts.names, rows)
+    // The first wake contact (of the whole recording), when it falls in the plotted window.
+    let start_s = start;
+    let x_marks = ts
+        .first_wake_s
         .filter(|t| x.first().is_some_and(|a| t >= a) && x.last().is_some_and(|b| t <= b))
         .map(|t| {
             // An untruncated far field acts from the first tick: say so rather than call the

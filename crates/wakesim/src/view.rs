@@ -265,7 +265,7 @@ pub fn blend(a: &CockpitState, b: &CockpitState, t: f64) -> CockpitState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render_cmd::Timeseries;
+    use crate::timeseries::Timeseries;
 
     fn setup() -> (ViewSetup, sim::Sim) {
         let sc = crate::configs::load_scenario(None).unwrap();
