@@ -1100,6 +1100,26 @@ pub struct LoadedDir {
     pub kind: DirKind,
     pub setup: crate::runner::RunSetup,
     pub runs: Vec<AnalysisRun>,
+    /// Session runs left out: answered by a script (`answered_by = "script"`), or answered for
+    /// a pilot-model run in a session of before the pilot model stopped being asked. Their
+    /// answers are not a pilot's rating, so no figure, fit or count uses them.
+    pub not_rated_by_pilot: Vec<u64>,
+}
+
+impl LoadedDir {
+    /// A line for the report about the runs left out, if any.
+    pub fn left_out_note(&self) -> Option<String> {
+        if self.not_rated_by_pilot.is_empty() {
+            return None;
+        }
+        let list: Vec<String> = self.not_rated_by_pilot.iter().map(u64::to_string).collect();
+        Some(format!(
+            "{}: {} runs left out, their answers not a pilot's rating (answered by script, or a pilot-model run): run index {}",
+            self.dir.display(),
+            list.len(),
+            list.join(", ")
+        ))
+    }
 }
 
 /// Read a sweep or session directory (the kind is told by its files).
@@ -1133,21 +1153,35 @@ pub fn load_dir(dir: &std::path::Path) -> Result<LoadedDir> {
             kind: DirKind::Sweep,
             setup,
             runs,
+            not_rated_by_pilot: Vec::new(),
         })
     } else if dir.join(PROGRESS_FILE).exists() {
-        let runs = rated_runs(dir)?
-            .into_iter()
-            .map(|r| AnalysisRun {
-                source: format!("pilot {}", r.answers.pilot),
-                result: r.result,
-                rated: true,
-            })
-            .collect();
+        // Only a pilot's ratings are ratings. A pilot-model run is an unmanned run (classified
+        // by the campaign's criteria, as in a sweep). Answers from a script are neither: their
+        // hazard came from the script, so the run is left out of every figure, fit and count.
+        let mut runs = Vec::new();
+        let mut not_rated_by_pilot = Vec::new();
+        for r in rated_runs(dir)? {
+            match &r.answers {
+                None => runs.push(AnalysisRun {
+                    source: "pilot model".into(),
+                    result: r.result,
+                    rated: false,
+                }),
+                Some(a) if r.is_pilot_rating() => runs.push(AnalysisRun {
+                    source: format!("pilot {}", a.pilot),
+                    result: r.result,
+                    rated: true,
+                }),
+                Some(_) => not_rated_by_pilot.push(r.result.plan.index),
+            }
+        }
         Ok(LoadedDir {
             dir: dir.to_path_buf(),
             kind: DirKind::Session,
             setup,
             runs,
+            not_rated_by_pilot,
         })
     } else {
         Err(CampaignError::Mismatch(format!(

@@ -8,6 +8,7 @@
 //! result depends only on the campaign, its index, the pilot file and the base scenario.
 
 pub mod analysis;
+pub mod cab;
 pub mod config;
 pub mod error;
 pub mod hazard;

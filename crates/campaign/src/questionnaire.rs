@@ -46,8 +46,13 @@ pub struct Answers {
     pub run_index: u64,
     /// When the answers were given (UTC, from the caller's clock; never used in results).
     pub answered_utc: String,
-    /// Who flew the run: "pilot" (the cockpit), or the pilot model (`campaign fly --pilot-model`).
+    /// Who flew the run: "pilot" (the cockpit), or the pilot model (`campaign fly --pilot-model`,
+    /// in sessions before the pilot model stopped being asked).
     pub flown_by: String,
+    /// Who answered: "pilot" (in the cockpit window or at a terminal), or "script" (answers
+    /// piped into `--terminal`). Absent in files of before the field: "pilot", as they counted.
+    #[serde(default = "default_answered_by")]
+    pub answered_by: String,
     /// (1) Briefly describe the vortex encounter.
     pub description: String,
     /// (2) Would you have continued on normal flight or aborted the task if this encounter
@@ -85,104 +90,294 @@ pub const SCALE: [(&str, &str, &str, &str); 4] = [
     ("hazard", "Hazard", "none", "extreme"),
 ];
 
+/// Who answered a run's questionnaire: only a pilot's answers are ratings.
+pub const ANSWERED_BY_PILOT: &str = "pilot";
+/// Answers read from a script (`--terminal` with stdin not a terminal, e.g. piped from a file):
+/// stored, never counted as a pilot's rating.
+pub const ANSWERED_BY_SCRIPT: &str = "script";
+
+fn default_answered_by() -> String {
+    // Files written before the field existed were answered at a terminal by the pilot.
+    ANSWERED_BY_PILOT.to_string()
+}
+
+impl Answers {
+    /// A pilot's rating: a run flown in the cockpit and answered by the pilot (in the window or
+    /// at a terminal). Scripted answers and pilot-model runs are not.
+    pub fn is_pilot_rating(&self) -> bool {
+        self.answered_by == ANSWERED_BY_PILOT && self.flown_by == ANSWERED_BY_PILOT
+    }
+}
+
+/// An answer to choose, with the words typed at a terminal for it (the first, one character,
+/// is also its key in the cockpit).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Choice {
+    pub label: &'static str,
+    pub keys: &'static [&'static str],
+}
+
+/// The questions of seed 001 Appendix B and the four scale columns, in order: the one
+/// definition both the terminal (`ask`) and the cockpit (`crate::cab`) ask.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Question {
+    Description,
+    ContinueOrAbort,
+    Hazardous,
+    PrimaryHazard,
+    Comments,
+    /// A column of `SCALE`, 0..4.
+    Scale(usize),
+}
+
+const CONTINUE_CHOICES: [Choice; 2] = [
+    Choice {
+        label: "continued",
+        keys: &["c", "continued"],
+    },
+    Choice {
+        label: "aborted",
+        keys: &["a", "aborted"],
+    },
+];
+const HAZARDOUS_CHOICES: [Choice; 2] = [
+    Choice {
+        label: "yes",
+        keys: &["y", "yes"],
+    },
+    Choice {
+        label: "no",
+        keys: &["n", "no"],
+    },
+];
+const PRIMARY_CHOICES: [Choice; 3] = [
+    Choice {
+        label: "ground impact",
+        keys: &["g"],
+    },
+    Choice {
+        label: "structural failure due to vortex",
+        keys: &["v"],
+    },
+    Choice {
+        label: "structural failure due to recovery attempt",
+        keys: &["r"],
+    },
+];
+const SCALE_CHOICES: [Choice; 5] = [
+    Choice {
+        label: "1",
+        keys: &["1"],
+    },
+    Choice {
+        label: "2",
+        keys: &["2"],
+    },
+    Choice {
+        label: "3",
+        keys: &["3"],
+    },
+    Choice {
+        label: "4",
+        keys: &["4"],
+    },
+    Choice {
+        label: "5",
+        keys: &["5"],
+    },
+];
+
+impl Question {
+    /// The question as the seed words it (a scale column: its title and anchors).
+    pub fn text(self) -> String {
+        match self {
+            Question::Description => "(1) Briefly describe the vortex encounter.".into(),
+            Question::ContinueOrAbort => "(2) Would you have continued on normal flight or aborted the task if this encounter occurred in flight?".into(),
+            Question::Hazardous => "(3) Did you consider the run hazardous?".into(),
+            Question::PrimaryHazard => "(4) Was the primary hazard:".into(),
+            Question::Comments => "(5) Other comments.".into(),
+            Question::Scale(k) => {
+                let (_, title, lo, hi) = SCALE[k.min(3)];
+                format!("Rating scale, {title}: 1 = {lo} ... 5 = {hi}")
+            }
+        }
+    }
+
+    /// The answers to choose from; empty for a free-text question.
+    pub fn choices(self) -> &'static [Choice] {
+        match self {
+            Question::Description | Question::Comments => &[],
+            Question::ContinueOrAbort => &CONTINUE_CHOICES,
+            Question::Hazardous => &HAZARDOUS_CHOICES,
+            Question::PrimaryHazard => &PRIMARY_CHOICES,
+            Question::Scale(_) => &SCALE_CHOICES,
+        }
+    }
+
+    pub fn is_free_text(self) -> bool {
+        self.choices().is_empty()
+    }
+
+    /// The question after this one, given whether question 3 was answered yes (question 4 is
+    /// asked only then); None after the last scale column.
+    pub fn next(self, hazardous: bool) -> Option<Question> {
+        match self {
+            Question::Description => Some(Question::ContinueOrAbort),
+            Question::ContinueOrAbort => Some(Question::Hazardous),
+            Question::Hazardous if hazardous => Some(Question::PrimaryHazard),
+            Question::Hazardous | Question::PrimaryHazard => Some(Question::Comments),
+            Question::Comments => Some(Question::Scale(0)),
+            Question::Scale(k) if k < 3 => Some(Question::Scale(k + 1)),
+            Question::Scale(_) => None,
+        }
+    }
+}
+
+/// Answers being collected, one question at a time, by either front end.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Draft {
+    pub description: String,
+    pub continue_or_abort: Option<usize>,
+    pub hazardous: Option<usize>,
+    pub primary_hazard: Option<usize>,
+    pub comments: String,
+    pub rating: [Option<usize>; 4],
+}
+
+impl Draft {
+    /// The chosen answer index of a choice question, if answered.
+    pub fn choice(&self, q: Question) -> Option<usize> {
+        match q {
+            Question::ContinueOrAbort => self.continue_or_abort,
+            Question::Hazardous => self.hazardous,
+            Question::PrimaryHazard => self.primary_hazard,
+            Question::Scale(k) => self.rating[k.min(3)],
+            Question::Description | Question::Comments => None,
+        }
+    }
+
+    pub fn set_choice(&mut self, q: Question, k: usize) {
+        match q {
+            Question::ContinueOrAbort => self.continue_or_abort = Some(k),
+            Question::Hazardous => self.hazardous = Some(k),
+            Question::PrimaryHazard => self.primary_hazard = Some(k),
+            Question::Scale(c) => self.rating[c.min(3)] = Some(k),
+            Question::Description | Question::Comments => {}
+        }
+    }
+
+    pub fn set_text(&mut self, q: Question, text: String) {
+        match q {
+            Question::Description => self.description = text,
+            Question::Comments => self.comments = text,
+            _ => {}
+        }
+    }
+
+    pub fn text(&self, q: Question) -> &str {
+        match q {
+            Question::Description => &self.description,
+            Question::Comments => &self.comments,
+            _ => "",
+        }
+    }
+
+    /// Question 3 answered yes (index 0 of its choices).
+    pub fn hazardous(&self) -> bool {
+        self.hazardous == Some(0)
+    }
+
+    /// The answers, once every question asked has one.
+    pub fn finish(&self, who: &Who<'_>) -> Option<Answers> {
+        let continue_or_abort = match self.continue_or_abort? {
+            0 => ContinueOrAbort::Continued,
+            _ => ContinueOrAbort::Aborted,
+        };
+        let hazardous = self.hazardous();
+        self.hazardous?;
+        let primary_hazard = if hazardous {
+            Some(
+                [
+                    PrimaryHazard::GroundImpact,
+                    PrimaryHazard::StructuralFailureDueToVortex,
+                    PrimaryHazard::StructuralFailureDueToRecovery,
+                ][self.primary_hazard?.min(2)],
+            )
+        } else {
+            None
+        };
+        let r = |k: usize| self.rating[k].map(|v| v as u8 + 1);
+        Some(Answers {
+            pilot: who.pilot.to_string(),
+            run_index: who.run_index,
+            answered_utc: who.answered_utc.to_string(),
+            flown_by: who.flown_by.to_string(),
+            answered_by: who.answered_by.to_string(),
+            description: self.description.clone(),
+            continue_or_abort,
+            hazardous,
+            primary_hazard,
+            comments: self.comments.clone(),
+            rating: Rating {
+                aircraft_control: r(0)?,
+                demands_on_pilot: r(1)?,
+                aircraft_excursions: r(2)?,
+                hazard: r(3)?,
+            },
+        })
+    }
+}
+
+/// Whose answers these are, stored with them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Who<'a> {
+    pub pilot: &'a str,
+    pub run_index: u64,
+    /// The run's number in the session (from 1), shown with the questions.
+    pub run_number: u64,
+    pub flown_by: &'a str,
+    /// `ANSWERED_BY_PILOT` or `ANSWERED_BY_SCRIPT`.
+    pub answered_by: &'a str,
+    pub answered_utc: &'a str,
+}
+
 /// Ask the questionnaire and the rating scale on a terminal. Each answer is re-asked until it is
 /// valid. `Ok(None)`: the input ended (the pilot stopped; nothing is stored).
 pub fn ask<R: BufRead, W: Write>(
     input: &mut R,
     out: &mut W,
-    pilot: &str,
-    run_index: u64,
-    run_number: u64,
-    flown_by: &str,
-    answered_utc: &str,
+    who: &Who<'_>,
 ) -> std::io::Result<Option<Answers>> {
-    writeln!(out, "\nPILOT {pilot}    RUN NUMBER {run_number}")?;
-    let Some(description) = free_text(input, out, "(1) Briefly describe the vortex encounter.")?
-    else {
-        return Ok(None);
-    };
-    let Some(c) = choice(
-        input,
-        out,
-        "(2) Would you have continued on normal flight or aborted the task if this encounter occurred in flight? [c]ontinued / [a]borted",
-        &[("c", 0), ("continued", 0), ("a", 1), ("aborted", 1)],
-    )?
-    else {
-        return Ok(None);
-    };
-    let continue_or_abort = if c == 0 {
-        ContinueOrAbort::Continued
-    } else {
-        ContinueOrAbort::Aborted
-    };
-    let Some(h) = choice(
-        input,
-        out,
-        "(3) Did you consider the run hazardous? [y]es / [n]o",
-        &[("y", 1), ("yes", 1), ("n", 0), ("no", 0)],
-    )?
-    else {
-        return Ok(None);
-    };
-    let hazardous = h == 1;
-    let primary_hazard = if hazardous {
-        let Some(k) = choice(
-            input,
-            out,
-            "(4) Was the primary hazard: [g]round impact / structural failure due to [v]ortex / structural failure due to [r]ecovery attempt?",
-            &[("g", 0), ("v", 1), ("r", 2)],
-        )?
-        else {
-            return Ok(None);
-        };
-        Some(
-            [
-                PrimaryHazard::GroundImpact,
-                PrimaryHazard::StructuralFailureDueToVortex,
-                PrimaryHazard::StructuralFailureDueToRecovery,
-            ][k],
-        )
-    } else {
-        None
-    };
-    let Some(comments) = free_text(input, out, "(5) Other comments:")? else {
-        return Ok(None);
-    };
     writeln!(
         out,
-        "\nVortex hazard rating scale: rate each column 1 to 5."
+        "\nPILOT {}    RUN NUMBER {}",
+        who.pilot, who.run_number
     )?;
-    let mut v = [0u8; 4];
-    for (slot, (_, title, lo, hi)) in v.iter_mut().zip(SCALE) {
-        let q = format!("  {title}: 1 = {lo} ... 5 = {hi}");
-        let Some(k) = choice(
-            input,
-            out,
-            &q,
-            &[("1", 1), ("2", 2), ("3", 3), ("4", 4), ("5", 5)],
-        )?
-        else {
-            return Ok(None);
-        };
-        *slot = k as u8;
+    let mut draft = Draft::default();
+    let mut q = Some(Question::Description);
+    while let Some(here) = q {
+        if here == Question::Scale(0) {
+            writeln!(
+                out,
+                "\nVortex hazard rating scale: rate each column 1 to 5."
+            )?;
+        }
+        if here.is_free_text() {
+            write!(out, "{}\n> ", here.text())?;
+            out.flush()?;
+            let Some(line) = read_line(input)? else {
+                return Ok(None);
+            };
+            draft.set_text(here, line);
+        } else {
+            let Some(k) = choice(input, out, here)? else {
+                return Ok(None);
+            };
+            draft.set_choice(here, k);
+        }
+        q = here.next(draft.hazardous());
     }
-    Ok(Some(Answers {
-        pilot: pilot.to_string(),
-        run_index,
-        answered_utc: answered_utc.to_string(),
-        flown_by: flown_by.to_string(),
-        description,
-        continue_or_abort,
-        hazardous,
-        primary_hazard,
-        comments,
-        rating: Rating {
-            aircraft_control: v[0],
-            demands_on_pilot: v[1],
-            aircraft_excursions: v[2],
-            hazard: v[3],
-        },
-    }))
+    Ok(draft.finish(who))
 }
 
 fn read_line<R: BufRead>(input: &mut R) -> std::io::Result<Option<String>> {
@@ -193,33 +388,41 @@ fn read_line<R: BufRead>(input: &mut R) -> std::io::Result<Option<String>> {
     Ok(Some(s.trim().to_string()))
 }
 
-fn free_text<R: BufRead, W: Write>(
-    input: &mut R,
-    out: &mut W,
-    q: &str,
-) -> std::io::Result<Option<String>> {
-    write!(out, "{q}\n> ")?;
-    out.flush()?;
-    read_line(input)
-}
-
 fn choice<R: BufRead, W: Write>(
     input: &mut R,
     out: &mut W,
-    q: &str,
-    options: &[(&str, usize)],
+    q: Question,
 ) -> std::io::Result<Option<usize>> {
+    let options: Vec<String> = q
+        .choices()
+        .iter()
+        .map(|c| {
+            if c.label == c.keys[0] {
+                c.label.to_string()
+            } else {
+                format!("[{}] {}", c.keys[0], c.label)
+            }
+        })
+        .collect();
     loop {
-        write!(out, "{q}\n> ")?;
+        write!(out, "{} {}\n> ", q.text(), options.join(" / "))?;
         out.flush()?;
         let Some(a) = read_line(input)? else {
             return Ok(None);
         };
         let a = a.to_lowercase();
-        if let Some((_, k)) = options.iter().find(|(o, _)| *o == a) {
-            return Ok(Some(*k));
+        if let Some(k) = q
+            .choices()
+            .iter()
+            .position(|c| c.keys.contains(&a.as_str()))
+        {
+            return Ok(Some(k));
         }
-        let valid: Vec<&str> = options.iter().map(|(o, _)| *o).collect();
+        let valid: Vec<&str> = q
+            .choices()
+            .iter()
+            .flat_map(|c| c.keys.iter().copied())
+            .collect();
         writeln!(
             out,
             "  `{a}` is not an answer here: type one of {}",
@@ -232,22 +435,53 @@ fn choice<R: BufRead, W: Write>(
 mod tests {
     use super::*;
 
+    fn who(pilot: &str, run_index: u64, run_number: u64) -> Who<'_> {
+        Who {
+            pilot,
+            run_index,
+            run_number,
+            flown_by: "pilot",
+            answered_by: ANSWERED_BY_PILOT,
+            answered_utc: "2026-01-01T00:00:00Z",
+        }
+    }
+
+    #[test]
+    fn old_answers_without_answered_by_read_as_the_pilot_s() {
+        let mut v = serde_json::to_value(
+            ask(
+                &mut "m\nc\nn\n\n1\n1\n1\n1\n".as_bytes(),
+                &mut Vec::new(),
+                &who("A", 0, 1),
+            )
+            .unwrap()
+            .unwrap(),
+        )
+        .unwrap();
+        v.as_object_mut().unwrap().remove("answered_by");
+        let a: Answers = serde_json::from_value(v).unwrap();
+        assert_eq!(a.answered_by, "pilot");
+        assert!(a.is_pilot_rating());
+        let scripted = Answers {
+            answered_by: ANSWERED_BY_SCRIPT.into(),
+            ..a.clone()
+        };
+        assert!(!scripted.is_pilot_rating());
+        let model = Answers {
+            flown_by: "pilot model (headless, --pilot-model)".into(),
+            ..a
+        };
+        assert!(!model.is_pilot_rating());
+    }
+
     #[test]
     fn a_scripted_pilot_answers_everything_and_bad_answers_are_asked_again() {
         let script =
             "rolled hard left at 300 ft\nmaybe\na\ny\nv\nwheel to the stop\n6\n3\n2\n4\n3\n";
         let mut out = Vec::new();
-        let a = ask(
-            &mut script.as_bytes(),
-            &mut out,
-            "A",
-            7,
-            8,
-            "pilot",
-            "2026-01-01T00:00:00Z",
-        )
-        .unwrap()
-        .unwrap();
+        let a = ask(&mut script.as_bytes(), &mut out, &who("A", 7, 8))
+            .unwrap()
+            .unwrap();
         assert_eq!(a.description, "rolled hard left at 300 ft");
         assert_eq!(a.continue_or_abort, ContinueOrAbort::Aborted);
         assert!(a.hazardous);
@@ -278,11 +512,7 @@ mod tests {
         let a = ask(
             &mut "mild\nc\nn\n\n1\n1\n1\n1\n".as_bytes(),
             &mut Vec::new(),
-            "B",
-            0,
-            1,
-            "pilot",
-            "t",
+            &who("B", 0, 1),
         )
         .unwrap()
         .unwrap();
@@ -291,11 +521,7 @@ mod tests {
             ask(
                 &mut "mild\nc\n".as_bytes(),
                 &mut Vec::new(),
-                "B",
-                0,
-                1,
-                "pilot",
-                "t"
+                &who("B", 0, 1)
             )
             .unwrap()
             .is_none()

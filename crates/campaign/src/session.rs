@@ -38,11 +38,21 @@ pub struct Progress {
     pub completed: Vec<u64>,
 }
 
-/// A run flown and rated: `result.json`.
+/// A run flown and done: `result.json`. `answers` is None for a run the pilot model flew (it
+/// answers nothing: its hazard class comes from the campaign's criteria, as in a sweep).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RatedRun {
     pub result: RunResult,
-    pub answers: Answers,
+    #[serde(default)]
+    pub answers: Option<Answers>,
+}
+
+impl RatedRun {
+    /// A pilot's rating (flown in the cockpit and answered by the pilot): only these count
+    /// in fits and counts of ratings. Scripted answers and pilot-model runs do not.
+    pub fn is_pilot_rating(&self) -> bool {
+        self.answers.as_ref().is_some_and(Answers::is_pilot_rating)
+    }
 }
 
 /// Where a run of the session stands.
@@ -227,11 +237,50 @@ impl<'a> FlySession<'a> {
                 hazard,
                 duration_s,
             },
-            answers: answers.clone(),
+            answers: Some(answers.clone()),
         };
         write_atomic(&d.join(ANSWERS_FILE), &json(answers)?)?;
+        self.store(rated)
+    }
+
+    /// Store a run the pilot model flew, unrated: no answers, its outcome the end rules'
+    /// verdict in its summary, its hazard class from the campaign's criteria (the sweep's class
+    /// of the same run index). Then mark the run done.
+    pub fn complete_unrated(&mut self, plan: &RunPlan) -> Result<RatedRun> {
+        let d = self.run_dir(plan.index);
+        let sp = d.join("scenario.toml");
+        let scenario = sim::Scenario::from_toml(&read(&sp)?, &sp.display().to_string())?;
+        let tp = d.join("timeseries.csv");
+        let metrics = metrics_from_timeseries(&scenario, &read(&tp)?, &tp.display().to_string())?;
+        let summary: Summary<Outcome> = rundir::read_summary(&d)?;
+        let outcome = summary.decided_outcome.ok_or_else(|| {
+            CampaignError::Mismatch(format!(
+                "{}: no decided_outcome: not a run the pilot model flew",
+                d.join("summary.json").display()
+            ))
+        })?;
+        let hazard = match plan.encounter {
+            None => HazardClass::NoEncounter,
+            Some(_) if metrics.max_bank_deg.is_none() => HazardClass::VortexNotMet,
+            Some(_) => self.setup.boundary.classify(outcome, &metrics),
+        };
+        let rated = RatedRun {
+            result: RunResult {
+                plan: *plan,
+                metrics,
+                outcome,
+                hazard,
+                duration_s: summary.duration_s,
+            },
+            answers: None,
+        };
+        self.store(rated)
+    }
+
+    fn store(&mut self, rated: RatedRun) -> Result<RatedRun> {
+        let d = self.run_dir(rated.result.plan.index);
         write_atomic(&d.join(RESULT_FILE), &json(&rated)?)?;
-        self.progress.completed.push(plan.index);
+        self.progress.completed.push(rated.result.plan.index);
         write_atomic(&self.dir.join(PROGRESS_FILE), &json(&self.progress)?)?;
         Ok(rated)
     }
@@ -251,7 +300,8 @@ pub fn outcome_of<O>(summary: &Summary<O>, answers: &Answers) -> Outcome {
     }
 }
 
-/// The rated runs of a session directory.
+/// The done runs of a session directory (rated, answered by script, or flown by the pilot
+/// model: `RatedRun::is_pilot_rating` tells).
 pub fn rated_runs(dir: &Path) -> Result<Vec<RatedRun>> {
     let runs = dir.join(RUNS_DIR);
     let mut entries: Vec<PathBuf> = std::fs::read_dir(&runs)

@@ -32,7 +32,8 @@ fn answers(hazardous: bool, run_index: u64) -> Answers {
         pilot: "A".into(),
         run_index,
         answered_utc: "2026-01-01T00:00:00Z".into(),
-        flown_by: "test".into(),
+        flown_by: "pilot".into(),
+        answered_by: "pilot".into(),
         description: "a roll".into(),
         continue_or_abort: ContinueOrAbort::Continued,
         hazardous,
@@ -87,7 +88,7 @@ fn a_session_stores_answers_and_resumes_where_it_left_off() {
 
     let rated = rated_runs(&dir).unwrap();
     assert_eq!(rated.len(), 2);
-    assert_eq!(rated[0].answers.run_index, 0);
+    assert_eq!(rated[0].answers.as_ref().unwrap().run_index, 0);
     assert_eq!(rated[1].result.hazard, HazardClass::Nonhazardous);
 
     // Another pilot, or another campaign, cannot continue this session.
@@ -102,6 +103,58 @@ fn a_session_stores_answers_and_resumes_where_it_left_off() {
         )
         .is_err()
     );
+}
+
+/// `analyze` reads only a pilot's ratings as ratings: a run answered by script is left out of
+/// the runs (every figure, fit and count) and named; a pilot-model run stored unrated is an
+/// unmanned run classified by the campaign's criteria.
+#[test]
+fn scripted_answers_are_left_out_of_the_analysis_and_pilot_model_runs_are_unmanned() {
+    let mut c = common::small_campaign(7);
+    c.timing.max_duration_s = 20.0;
+    let text = toml::to_string(&c).unwrap();
+    let setup = common::setup(c);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("session");
+    let mut s = FlySession::open(&dir, &setup, &text, common::PILOT, "A").unwrap();
+    for k in 0..3u64 {
+        let (p, _) = s.next().unwrap();
+        let d = s.prepare_run_dir(p.index).unwrap();
+        match k {
+            0 => {
+                fly_into(&setup, &p, &d);
+                s.complete(&p, &answers(true, p.index)).unwrap();
+            }
+            1 => {
+                fly_into(&setup, &p, &d);
+                let scripted = Answers {
+                    answered_by: "script".into(),
+                    ..answers(true, p.index)
+                };
+                s.complete(&p, &scripted).unwrap();
+            }
+            _ => {
+                std::fs::create_dir_all(&d).unwrap();
+                campaign::runner::fly_unmanned_into(&setup, &p, &d, "pilot model").unwrap();
+                let r = s.complete_unrated(&p).unwrap();
+                assert!(r.answers.is_none() && !r.is_pilot_rating());
+                assert!(!d.join("answers.json").exists());
+            }
+        }
+    }
+    let loaded = campaign::analysis::load_dir(&dir).unwrap();
+    let got: Vec<(u64, bool, &str)> = loaded
+        .runs
+        .iter()
+        .map(|r| (r.result.plan.index, r.rated, r.source.as_str()))
+        .collect();
+    assert_eq!(got, vec![(0, true, "pilot A"), (2, false, "pilot model")]);
+    assert_eq!(loaded.not_rated_by_pilot, vec![1]);
+    assert!(loaded.left_out_note().unwrap().contains("run index 1"));
+    // The pilot-model run's class is the sweep's (the campaign's criteria on its outcome).
+    let sweep = campaign::fly_unmanned(&setup, &setup.plans[2], None).unwrap();
+    assert_eq!(loaded.runs[1].result.hazard, sweep.hazard);
+    assert_eq!(loaded.runs[1].result.outcome, sweep.outcome);
 }
 
 #[test]

@@ -103,6 +103,26 @@ pub(crate) mod palette {
     pub fn dark_light() -> Rgba {
         srgb(40, 40, 38)
     }
+    /// The questionnaire overlay: a dark panel (the scene shows faintly through), white text,
+    /// the highlighted answer amber with black text (legible in a dim cab).
+    pub fn overlay_bg() -> Rgba {
+        srgba(8, 12, 20, 0.88)
+    }
+    pub fn overlay_text() -> Rgba {
+        srgb(240, 240, 240)
+    }
+    pub fn overlay_dim() -> Rgba {
+        srgb(170, 180, 190)
+    }
+    pub fn overlay_field() -> Rgba {
+        srgb(40, 48, 60)
+    }
+    pub fn overlay_highlight() -> Rgba {
+        srgb(255, 190, 40)
+    }
+    pub fn overlay_highlight_text() -> Rgba {
+        srgb(0, 0, 0)
+    }
     pub fn status_bg() -> Rgba {
         srgba(0, 0, 0, 1.0)
     }

@@ -41,7 +41,8 @@ pub use flight_director::{
 pub use headless::HeadlessRenderer;
 pub use image::{Image, encode_png};
 pub use panel::{
-    DialScale, GaugeGeometry, Instrument, PanelLayout, dial_angle_rad, ivsi_angle_rad,
+    DialScale, GaugeGeometry, Instrument, OverlayGeometry, PanelLayout, dial_angle_rad,
+    ivsi_angle_rad, overlay_geometry,
 };
-pub use state::{CockpitState, GearPosition, Runway, VortexCore, ned_from_body_euler};
+pub use state::{CockpitState, GearPosition, Overlay, Runway, VortexCore, ned_from_body_euler};
 pub use surface::SurfaceRenderer;

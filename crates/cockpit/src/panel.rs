@@ -9,7 +9,7 @@ use crate::camera::PixelRect;
 use crate::color::{Rgba, palette};
 use crate::config::RenderConfig;
 use crate::mesh::{Align, UiMesh, clock_dir};
-use crate::state::{CockpitState, GearPosition, finite_or_zero};
+use crate::state::{CockpitState, GearPosition, Overlay, finite_or_zero};
 use crate::text::{FontKind, GlyphAtlas};
 
 /// The thirteen instruments of seed 001 Table II, numbered as there.
@@ -445,6 +445,9 @@ pub(crate) fn draw_panel(
         glare,
         palette::glare_shield(),
     );
+    if let Some(o) = &state.overlay {
+        draw_overlay(&mut cx, layout, o);
+    }
     if layout.pitch_px < 8.0 {
         draw_status(&mut cx, layout, &state.status_text);
         return;
@@ -506,6 +509,163 @@ pub(crate) fn draw_panel(
         "S.01 CAB",
     );
     draw_status(&mut cx, layout, &state.status_text);
+}
+
+/// Where the overlay's panel and its answer rows lie, px: (x, y, width, height) of the panel,
+/// and the top of the first answer row with the rows' pitch. For tests and the drawing alike.
+pub fn overlay_geometry(layout: &PanelLayout, overlay: &Overlay) -> OverlayGeometry {
+    let o = layout.outside;
+    let margin = (0.04 * o.width_px.min(o.height_px)).round();
+    let (x, y) = (o.x_px + margin, o.y_px + margin);
+    let (w, h) = (o.width_px - 2.0 * margin, o.height_px - 2.0 * margin);
+    let lines = 4 + overlay.options.len() + usize::from(overlay.text_field.is_some());
+    // Text size: as large as fits the lines, from 9 px on a tiny window to 22 px on a big one.
+    let px = (h / (1.6 * lines as f64 + 1.0)).clamp(9.0, 22.0);
+    let pitch = 1.6 * px;
+    let rows_top = y + 0.6 * px + pitch * (2.0 + f64::from(u8::from(overlay.text_field.is_some())));
+    OverlayGeometry {
+        rect: PixelRect {
+            x_px: x,
+            y_px: y,
+            width_px: w.max(0.0),
+            height_px: h.max(0.0),
+        },
+        text_px: px,
+        rows_top_px: rows_top,
+        row_pitch_px: pitch,
+    }
+}
+
+/// The overlay's layout.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OverlayGeometry {
+    pub rect: PixelRect,
+    pub text_px: f64,
+    /// Top of answer row 0.
+    pub rows_top_px: f64,
+    pub row_pitch_px: f64,
+}
+
+impl OverlayGeometry {
+    /// Answer row `k`: (top, height), px.
+    pub fn row(&self, k: usize) -> (f64, f64) {
+        (
+            self.rows_top_px + k as f64 * self.row_pitch_px,
+            self.row_pitch_px,
+        )
+    }
+}
+
+/// Clip a line to about `max_chars` characters (the overlay has no wrapping of its own).
+fn clip_chars(s: &str, max_chars: usize) -> String {
+    let clean: String = s
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if clean.chars().count() <= max_chars {
+        clean
+    } else {
+        let mut t: String = clean.chars().take(max_chars.saturating_sub(3)).collect();
+        t.push_str("...");
+        t
+    }
+}
+
+fn draw_overlay(cx: &mut Ctx<'_>, layout: &PanelLayout, o: &Overlay) {
+    let g = overlay_geometry(layout, o);
+    let r = g.rect;
+    if r.width_px < 8.0 || r.height_px < 8.0 {
+        return;
+    }
+    let (x, w) = (r.x_px as f32, r.width_px as f32);
+    cx.d.rect(
+        x,
+        r.y_px as f32,
+        w,
+        r.height_px as f32,
+        palette::overlay_bg(),
+    );
+    cx.d.rect_outline(
+        x,
+        r.y_px as f32,
+        w,
+        r.height_px as f32,
+        2.0,
+        palette::overlay_text(),
+    );
+    let px = g.text_px as f32;
+    // Sans glyphs are about half as wide as tall on average.
+    let max_chars = ((w - 2.0 * px) / (0.5 * px)).max(8.0) as usize;
+    let left = x + px;
+    let line = |k: f32| r.y_px as f32 + 0.6 * px + (k + 0.5) * 1.6 * px;
+    cx.text_d(
+        FontKind::Sans,
+        0.8 * px,
+        Vec2::new(left, line(0.0)),
+        Align::Left,
+        palette::overlay_dim(),
+        &clip_chars(&o.title, max_chars + max_chars / 4),
+    );
+    cx.text_d(
+        FontKind::Sans,
+        px,
+        Vec2::new(left, line(1.0)),
+        Align::Left,
+        palette::overlay_text(),
+        &clip_chars(&o.question, max_chars),
+    );
+    if let Some(t) = &o.text_field {
+        let (top, h) = (line(2.0) - 0.7 * px, 1.4 * px);
+        cx.d.rect(left, top, w - 2.0 * px, h, palette::overlay_field());
+        // The end of what is typed shows, with a cursor.
+        let n = t.chars().count();
+        let shown: String = t
+            .chars()
+            .skip(n.saturating_sub(max_chars.saturating_sub(2)))
+            .collect();
+        cx.text_d(
+            FontKind::Mono,
+            0.9 * px,
+            Vec2::new(left + 0.3 * px, line(2.0)),
+            Align::Left,
+            palette::overlay_text(),
+            &format!("{}_", clip_chars(&shown, max_chars)),
+        );
+    }
+    for (k, opt) in o.options.iter().enumerate() {
+        let (top, h) = g.row(k);
+        let on = k == o.highlighted;
+        if on {
+            cx.d.rect(
+                left,
+                top as f32,
+                w - 2.0 * px,
+                h as f32,
+                palette::overlay_highlight(),
+            );
+        }
+        cx.text_d(
+            FontKind::Sans,
+            px,
+            Vec2::new(left + 0.4 * px, (top + 0.5 * h) as f32),
+            Align::Left,
+            if on {
+                palette::overlay_highlight_text()
+            } else {
+                palette::overlay_text()
+            },
+            &clip_chars(&format!("{} {opt}", if on { ">" } else { " " }), max_chars),
+        );
+    }
+    let (top, h) = g.row(o.options.len());
+    cx.text_d(
+        FontKind::Sans,
+        0.75 * px,
+        Vec2::new(left, (top + 0.6 * h) as f32),
+        Align::Left,
+        palette::overlay_dim(),
+        &clip_chars(&o.help, max_chars + max_chars / 3),
+    );
 }
 
 fn draw_status(cx: &mut Ctx<'_>, layout: &PanelLayout, text: &str) {

@@ -115,6 +115,25 @@ pub struct CockpitState {
     pub smoke: bool,
     /// One line of status text supplied by the app (sim rate, slips, motion mode, recording).
     pub status_text: String,
+    /// A panel over the outside view between flights (the questionnaire, the run prompt), so
+    /// the pilot answers in the cab; None during a flight.
+    pub overlay: Option<Overlay>,
+}
+
+/// A question and its answers, drawn over the outside view: the highlighted answer is marked
+/// by a bright bar and a `>` so it reads at a glance in the cab.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Overlay {
+    /// Heading line (pilot, run, progress).
+    pub title: String,
+    /// The question (wrapped to the panel).
+    pub question: String,
+    /// A free-text answer typed so far, drawn in a field under the question.
+    pub text_field: Option<String>,
+    pub options: Vec<String>,
+    pub highlighted: usize,
+    /// Which controls answer.
+    pub help: String,
 }
 
 /// Attitude from Euler angles (3-2-1: heading psi, then pitch theta, then bank phi), rad.
@@ -196,6 +215,7 @@ impl Default for CockpitState {
             vortex_cores: Vec::new(),
             smoke: false,
             status_text: String::new(),
+            overlay: None,
         }
     }
 }

@@ -759,3 +759,80 @@ fn flight_director_bars_go_where_the_commands_say_and_hide_without_a_signal() {
     assert!(fd_pixels(&img, c, r, (-0.7, 0.7), (-0.48, -0.2)).is_empty());
     assert!(!fd_pixels(&img, c, r, (0.2, 0.48), (0.0, 0.45)).is_empty());
 }
+
+/// The questionnaire overlay lies over the outside view: its panel changes the pixels there
+/// (and nowhere in the instrument panel), the highlighted answer's row is the amber bar with
+/// its text drawn dark in it, and moving the highlight moves the bar.
+#[test]
+fn the_questionnaire_overlay_covers_the_outside_view_and_marks_the_highlight() {
+    let cfg = config();
+    let layout = PanelLayout::new(&cfg);
+    let plain = attitude(0.0, 2.0);
+    let overlay = |highlighted: usize| cockpit::Overlay {
+        title: "PILOT A    RUN NUMBER 3".into(),
+        question: "(3) Did you consider the run hazardous?".into(),
+        text_field: None,
+        options: vec!["yes  (y)".into(), "no  (n)".into()],
+        highlighted,
+        help: "stick moves, trigger or Enter selects, Backspace goes back".into(),
+    };
+    let with = |k: usize| CockpitState {
+        overlay: Some(overlay(k)),
+        ..plain.clone()
+    };
+    let a = render(&plain);
+    let b = render(&with(1));
+    let g = cockpit::overlay_geometry(&layout, &overlay(1));
+    let inside = |x: u32, y: u32| {
+        let (x, y) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+        x > g.rect.x_px
+            && x < g.rect.x_px + g.rect.width_px
+            && y > g.rect.y_px
+            && y < g.rect.y_px + g.rect.height_px
+    };
+    let (mut differ_in, mut differ_out) = (0usize, 0usize);
+    for y in 0..cfg.height_px {
+        for x in 0..cfg.width_px {
+            if px(&a, x.into(), y.into()) != px(&b, x.into(), y.into()) {
+                if inside(x, y) {
+                    differ_in += 1;
+                } else {
+                    differ_out += 1;
+                }
+            }
+        }
+    }
+    let area = (g.rect.width_px * g.rect.height_px) as usize;
+    assert!(
+        differ_in > area / 2,
+        "{differ_in} of {area} overlay pixels changed"
+    );
+    assert_eq!(differ_out, 0, "pixels changed outside the overlay");
+    assert!(g.rect.y_px + g.rect.height_px <= f64::from(cfg.outside_height_px()));
+    let amber = |p: [u8; 4]| p[0] > 200 && p[1] > 140 && p[2] < 90;
+    let dark = |p: [u8; 4]| p[0] < 90 && p[1] < 90 && p[2] < 90;
+    let row_stats = |img: &Image, k: usize| {
+        let (top, h) = g.row(k);
+        let (mut am, mut dk) = (0usize, 0usize);
+        for y in (top + 1.0) as i64..(top + h - 1.0) as i64 {
+            for x in (g.rect.x_px + g.text_px + 1.0) as i64
+                ..(g.rect.x_px + g.rect.width_px - g.text_px - 1.0) as i64
+            {
+                let p = px(img, x, y);
+                am += usize::from(amber(p));
+                dk += usize::from(dark(p));
+            }
+        }
+        (am, dk)
+    };
+    let (am1, dk1) = row_stats(&b, 1);
+    let (am0, _) = row_stats(&b, 0);
+    assert!(am1 > 1000, "row 1 highlighted: {am1} amber pixels");
+    assert!(
+        dk1 > 20,
+        "the highlighted answer's text is drawn: {dk1} dark pixels"
+    );
+    assert_eq!(am0, 0, "row 0 not highlighted");
+    let c = render(&with(0));
+    assert!(row_stats(&c, 0).0 > 1000 && row_stats(&c, 1).0 == 0);
+}

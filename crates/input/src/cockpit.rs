@@ -32,6 +32,9 @@ pub enum Command {
     NextRun,
     /// Quit (keyboard Escape only).
     Quit,
+    /// A step of the questionnaire between flights (a menu button, or a stick move the
+    /// application detects with [`crate::MenuStick`]); ignored during a flight.
+    Menu(crate::MenuMove),
 }
 
 /// The cockpit controls, for asking where each one is coming from.
@@ -307,6 +310,11 @@ impl CockpitInput {
             (&self.cfg.pause, Command::Pause),
             (&self.cfg.reset, Command::Reset),
             (&self.cfg.next_run, Command::NextRun),
+            (
+                &self.cfg.menu.select,
+                Command::Menu(crate::MenuMove::Select),
+            ),
+            (&self.cfg.menu.back, Command::Menu(crate::MenuMove::Back)),
         ] {
             if let Some(ButtonBinding { device, button }) = binding
                 && hit(device, button)

@@ -358,6 +358,36 @@ pub struct ButtonBinding {
     pub button: ButtonRef,
 }
 
+/// The questionnaire between flights from the stick (`[menu]`): a deflection of the calibrated
+/// column or wheel past `stick_threshold` is one step; the stick must come back inside
+/// `stick_rearm` before the next. `select` answers, `back` goes to the previous question.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MenuConfig {
+    /// Deflection that makes a step, fraction of travel (0..1).
+    pub stick_threshold: f64,
+    /// Deflection to come back inside before the next step, fraction of travel, below the
+    /// threshold.
+    pub stick_rearm: f64,
+    #[serde(default)]
+    pub select: Option<ButtonBinding>,
+    #[serde(default)]
+    pub back: Option<ButtonBinding>,
+}
+
+impl Default for MenuConfig {
+    /// Without a `[menu]` table: the shipped file's thresholds (see config/controls.toml), no
+    /// buttons (the keyboard answers).
+    fn default() -> Self {
+        Self {
+            stick_threshold: 0.6,
+            stick_rearm: 0.3,
+            select: None,
+            back: None,
+        }
+    }
+}
+
 /// Rates of the keyboard's rate-driven axes, in fractions of full travel per second.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -433,6 +463,9 @@ pub struct ControlsConfig {
     /// App command: next run.
     #[serde(default)]
     pub next_run: Option<ButtonBinding>,
+    /// The questionnaire between flights: stick steps and buttons.
+    #[serde(default)]
+    pub menu: MenuConfig,
 }
 
 /// Largest flap handle angle the flight model accepts.
@@ -467,6 +500,11 @@ impl ControlsConfig {
             pause: None,
             reset: None,
             next_run: None,
+            menu: MenuConfig {
+                select: None,
+                back: None,
+                ..self.menu
+            },
         }
     }
 
@@ -620,10 +658,28 @@ impl ControlsConfig {
             }
             None => {}
         }
+        let m = &self.menu;
+        if !(m.stick_threshold.is_finite() && m.stick_threshold > 0.0 && m.stick_threshold < 1.0) {
+            return Err(invalid(
+                "menu.stick_threshold",
+                "a fraction of travel, above 0 and below 1",
+                m.stick_threshold,
+            ));
+        }
+        if !(m.stick_rearm.is_finite() && m.stick_rearm >= 0.0 && m.stick_rearm < m.stick_threshold)
+        {
+            return Err(invalid(
+                "menu.stick_rearm",
+                "a fraction of travel from 0 to below menu.stick_threshold",
+                m.stick_rearm,
+            ));
+        }
         for (name, b) in [
             ("pause", &self.pause),
             ("reset", &self.reset),
             ("next_run", &self.next_run),
+            ("menu.select", &self.menu.select),
+            ("menu.back", &self.menu.back),
         ] {
             if let Some(b) = b {
                 check_button_ref(&format!("{name}.button"), &b.button)?;

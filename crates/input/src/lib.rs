@@ -13,11 +13,13 @@ mod devices;
 pub mod error;
 pub mod joystick;
 pub mod keyboard;
+pub mod menu;
 
 pub use cockpit::{CockpitInput, Command, Control, Source};
-pub use config::{ConfigError, ControlsConfig, OnDisconnect};
+pub use config::{ConfigError, ControlsConfig, MenuConfig, OnDisconnect};
 pub use devices::{
     DeviceEvent, DeviceInfo, DeviceReport, DeviceState, DeviceTable, describe_code, uuid_hex,
 };
 pub use joystick::JoystickPoller;
 pub use keyboard::{KEYBOARD_TABLE, KeyAction, KeyAxis, KeyboardState};
+pub use menu::{MenuMove, MenuStick};

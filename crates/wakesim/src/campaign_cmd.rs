@@ -11,14 +11,15 @@ use crate::outdir::PendingDir;
 use anyhow::{Context, Result, bail};
 use campaign::FlightRules;
 use campaign::analysis::{self, LoadedDir};
+use campaign::cab::{CabInput, CabQuestionnaire, CabWho, RunChoice, RunPrompt};
 use campaign::matrix::RunPlan;
-use campaign::questionnaire;
+use campaign::questionnaire::{self, Answers, Who};
 use campaign::runner::{RunSetup, fly_unmanned_into, scenario_for};
 use campaign::session::{FlySession, RunState};
 use campaign::sweep::{self, Shard, SweepInputs, SweepOptions};
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use sim::Scenario;
-use std::io::{BufRead, Write};
+use std::io::{BufRead, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -51,9 +52,15 @@ pub struct FlyArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Fly the runs with the pilot model, headless, instead of the cockpit (for demos and CI:
-    /// no window; the answers record that the pilot model flew).
+    /// no window, no prompts, no questionnaire; its runs are stored unrated, classified by the
+    /// campaign's criteria as in a sweep).
     #[arg(long)]
     pub pilot_model: bool,
+    /// Ask the run prompts and the questionnaire in the terminal instead of the cockpit window.
+    /// Answers piped in (stdin not a terminal) are stored as `answered_by = "script"` and never
+    /// count as a pilot's rating.
+    #[arg(long, conflicts_with = "pilot_model")]
+    pub terminal: bool,
     /// Cockpit: fly a scripted inputs file in every run instead of the devices (for demos and
     /// CI; each run then ends when the file does).
     #[arg(long, conflicts_with = "pilot_model")]
@@ -260,7 +267,123 @@ impl RunFlyer for HeadlessPilotModel {
 enum ToCockpit {
     Show(String),
     Fly(Box<FlyRequest>),
+    /// Ask the pilot in the window (the run prompt or the questionnaire) and reply.
+    Ask(Box<Asking>),
 }
+
+/// A question set the window asks between flights.
+enum Form {
+    Prompt(RunPrompt),
+    Questions {
+        q: CabQuestionnaire,
+        flown_by: String,
+    },
+}
+
+struct Asking {
+    form: Form,
+    reply: Sender<Answered>,
+}
+
+/// The pilot's reply from the window.
+#[derive(Debug, Clone, PartialEq)]
+enum Answered {
+    Run(RunChoice),
+    Answers(Box<Answers>),
+}
+
+/// Who asks the run prompt and the questionnaire: the cockpit window or the terminal.
+trait Rater {
+    /// Where the pilot answers, for messages ("in the cockpit window").
+    fn place(&self) -> &'static str;
+    /// "Run N of M: fly it / stop here": true to fly.
+    fn run_prompt(&mut self, number: u64, total: usize, out: &mut dyn Write) -> Result<bool>;
+    /// The questionnaire; None when the pilot stopped (nothing stored).
+    fn ask(&mut self, who: &Who<'_>, out: &mut dyn Write) -> Result<Option<Answers>>;
+}
+
+/// The terminal: today's prompts on stdin. `answered_by` is the pilot's at a terminal, the
+/// script's when stdin is not one.
+struct TerminalRater<R: BufRead> {
+    input: R,
+    answered_by: &'static str,
+}
+
+impl<R: BufRead> Rater for TerminalRater<R> {
+    fn place(&self) -> &'static str {
+        "in the terminal"
+    }
+
+    fn run_prompt(&mut self, number: u64, total: usize, out: &mut dyn Write) -> Result<bool> {
+        write!(
+            out,
+            "\nRun {number} of {total}: press Enter to fly it, or q and Enter to stop here.\n> "
+        )?;
+        out.flush()?;
+        let mut line = String::new();
+        Ok(self.input.read_line(&mut line)? != 0 && !line.trim().eq_ignore_ascii_case("q"))
+    }
+
+    fn ask(&mut self, who: &Who<'_>, mut out: &mut dyn Write) -> Result<Option<Answers>> {
+        let who = Who {
+            answered_by: self.answered_by,
+            ..*who
+        };
+        Ok(questionnaire::ask(&mut self.input, &mut out, &who)?)
+    }
+}
+
+/// The cockpit window: the campaign thread hands the question set to the window's director
+/// and waits for the pilot (stick, buttons, keys). A window closed meanwhile stops the session.
+struct WindowRater {
+    tx: Sender<ToCockpit>,
+}
+
+impl WindowRater {
+    fn ask_window(&self, form: Form) -> Option<Answered> {
+        let (reply, answer) = bounded(1);
+        self.tx
+            .send(ToCockpit::Ask(Box::new(Asking { form, reply })))
+            .ok()?;
+        answer.recv().ok()
+    }
+}
+
+impl Rater for WindowRater {
+    fn place(&self) -> &'static str {
+        "in the cockpit window"
+    }
+
+    fn run_prompt(&mut self, number: u64, total: usize, out: &mut dyn Write) -> Result<bool> {
+        writeln!(
+            out,
+            "\nRun {number} of {total}: fly it or stop here, in the cockpit window."
+        )?;
+        out.flush()?;
+        Ok(self.ask_window(Form::Prompt(RunPrompt::new(number, total)))
+            == Some(Answered::Run(RunChoice::Fly)))
+    }
+
+    fn ask(&mut self, who: &Who<'_>, out: &mut dyn Write) -> Result<Option<Answers>> {
+        writeln!(
+            out,
+            "Run {}: the questionnaire in the cockpit window.",
+            who.run_number
+        )?;
+        out.flush()?;
+        let form = Form::Questions {
+            q: CabQuestionnaire::new(who.pilot, who.run_index, who.run_number),
+            flown_by: who.flown_by.to_string(),
+        };
+        Ok(match self.ask_window(form) {
+            Some(Answered::Answers(a)) => Some(*a),
+            _ => None,
+        })
+    }
+}
+
+/// The overlay's line on the controls that answer.
+const CAB_HELP: &str = "Stick up/down or left/right, or the arrows: move.  Trigger or Enter: answer.  Button 4 or Backspace: back.  Keys 1-5 and letters answer directly.";
 
 struct FlyRequest {
     scenario: Scenario,
@@ -315,6 +438,8 @@ struct CampaignDirector {
     message: String,
     schedule: Option<Arc<sim::InputSchedule>>,
     duration_s: Option<f64>,
+    /// The question set on screen, if the campaign thread is waiting for the pilot.
+    asking: Option<Box<Asking>>,
 }
 
 impl CampaignDirector {
@@ -356,10 +481,7 @@ impl Director for CampaignDirector {
             Then::Restart => self.restart = true,
             Then::RunDone => {
                 if let Some(r) = self.current.take() {
-                    self.message = format!(
-                        "Run {} complete: answer the questionnaire in the terminal",
-                        r.number
-                    );
+                    self.message = format!("Run {} complete", r.number);
                     let _ = r.reply.send(Ok(RunEnd::Flown));
                 }
             }
@@ -383,6 +505,10 @@ impl Director for CampaignDirector {
             return Ok(Step::Fly(Box::new(self.spec(r)?)));
         }
         match self.rx.try_recv() {
+            Ok(ToCockpit::Ask(a)) => {
+                self.asking = Some(a);
+                Ok(Step::Wait(self.message.clone()))
+            }
             Ok(ToCockpit::Show(m)) => {
                 self.message = m;
                 Ok(Step::Wait(self.message.clone()))
@@ -401,6 +527,49 @@ impl Director for CampaignDirector {
             Err(TryRecvError::Disconnected) => Ok(Step::End),
         }
     }
+
+    fn menu(&mut self, input: CabInput) {
+        let Some(a) = self.asking.as_mut() else {
+            return;
+        };
+        let done = match &mut a.form {
+            Form::Prompt(p) => p.input(input).map(Answered::Run),
+            Form::Questions { q, flown_by } => q
+                .input(
+                    input,
+                    &CabWho {
+                        flown_by,
+                        answered_utc: &utc_now(),
+                    },
+                )
+                .map(|x| Answered::Answers(Box::new(x))),
+        };
+        if let Some(d) = done {
+            self.message = match &d {
+                Answered::Run(RunChoice::Fly) => "Starting the run".into(),
+                Answered::Run(RunChoice::Stop) => "Stopped: resume with the same command".into(),
+                Answered::Answers(x) => format!("Answers of run index {} stored", x.run_index),
+            };
+            let _ = a.reply.send(d);
+            self.asking = None;
+        }
+    }
+
+    fn overlay(&self) -> Option<cockpit::Overlay> {
+        let a = self.asking.as_ref()?;
+        let v = match &a.form {
+            Form::Prompt(p) => p.view(),
+            Form::Questions { q, .. } => q.view(),
+        };
+        Some(cockpit::Overlay {
+            title: v.title,
+            question: v.question,
+            text_field: v.text,
+            options: v.options,
+            highlighted: v.highlighted,
+            help: CAB_HELP.into(),
+        })
+    }
 }
 
 /// UTC now as `YYYY-MM-DDTHH:MM:SSZ`.
@@ -412,11 +581,10 @@ fn utc_now() -> String {
 fn fly(a: FlyArgs) -> Result<()> {
     let ci = load_campaign(&a.campaign)?;
     if a.pilot_model {
+        // No prompts and no questionnaire: nothing waits for Enter, nothing is answered.
         let mut flyer = HeadlessPilotModel;
-        let stdin = std::io::stdin();
-        let mut input = stdin.lock();
         let mut out = std::io::stdout();
-        return fly_session(&ci, &a.pilot, &a.out, &mut flyer, &mut input, &mut out);
+        return fly_session(&ci, &a.pilot, &a.out, &mut flyer, None, &mut out);
     }
     let size = fly::parse_size(&a.size)?;
     let schedule = fly::load_schedule(a.inputs.as_deref())?;
@@ -432,17 +600,31 @@ fn fly(a: FlyArgs) -> Result<()> {
     )?;
     let live_sound = crate::live_sound::for_session(&a.sound, &ci.setup.base.aircraft)?;
     let (tx, rx) = unbounded::<ToCockpit>();
-    let (pilot, out) = (a.pilot.clone(), a.out.clone());
-    // The terminal (prompts, questionnaire) on its own thread: the window's event loop must
-    // keep running on the main thread while the pilot types.
+    let (pilot, out, terminal_rater) = (a.pilot.clone(), a.out.clone(), a.terminal);
+    // The campaign loop on its own thread: the window's event loop must keep running on the
+    // main thread while the loop waits for the pilot (in the window, or at the terminal with
+    // --terminal; only one of them reads, so nothing fights over stdin).
     let terminal = std::thread::Builder::new()
         .name("campaign".into())
         .spawn(move || {
-            let mut flyer = CockpitFlyer { tx };
-            let stdin = std::io::stdin();
-            let mut input = stdin.lock();
+            let mut flyer = CockpitFlyer { tx: tx.clone() };
             let mut stdout = std::io::stdout();
-            let r = fly_session(&ci, &pilot, &out, &mut flyer, &mut input, &mut stdout);
+            let r = if terminal_rater {
+                let stdin = std::io::stdin();
+                let answered_by = if stdin.is_terminal() {
+                    questionnaire::ANSWERED_BY_PILOT
+                } else {
+                    questionnaire::ANSWERED_BY_SCRIPT
+                };
+                let mut rater = TerminalRater {
+                    input: stdin.lock(),
+                    answered_by,
+                };
+                fly_session(&ci, &pilot, &out, &mut flyer, Some(&mut rater), &mut stdout)
+            } else {
+                let mut rater = WindowRater { tx };
+                fly_session(&ci, &pilot, &out, &mut flyer, Some(&mut rater), &mut stdout)
+            };
             if let Err(e) = &r {
                 flyer.show(&format!("Stopped: {e:#}"));
             }
@@ -453,9 +635,10 @@ fn fly(a: FlyArgs) -> Result<()> {
         current: None,
         restart: false,
         ended: false,
-        message: "Campaign: see the terminal".into(),
+        message: "Campaign: starting".into(),
         schedule: schedule.clone(),
         duration_s: a.duration_s,
+        asking: None,
     };
     let shared = fly::Shared {
         schedule,
@@ -495,13 +678,15 @@ fn fly(a: FlyArgs) -> Result<()> {
     Ok(())
 }
 
-/// The campaign loop, on any terminal and any flyer.
-fn fly_session<R: BufRead, W: Write>(
+/// The campaign loop, on any flyer: with a rater (the window or the terminal) each run is
+/// prompted and rated; without one (the pilot model) runs are flown one after the other and
+/// stored unrated.
+fn fly_session<W: Write>(
     ci: &CampaignInputs,
     pilot: &str,
     dir: &Path,
     flyer: &mut dyn RunFlyer,
-    input: &mut R,
+    mut rater: Option<&mut dyn Rater>,
     out: &mut W,
 ) -> Result<()> {
     let mut session = FlySession::open(dir, &ci.setup, &ci.campaign_text, &ci.pilot_text, pilot)?;
@@ -514,21 +699,24 @@ fn fly_session<R: BufRead, W: Write>(
         dir.display()
     )?;
     writeln!(out, "Flown by: {}", flyer.flown_by())?;
+    if rater.is_none() {
+        writeln!(
+            out,
+            "No questionnaire: the runs are stored unrated (not a pilot's rating), classified by the campaign's criteria."
+        )?;
+    }
     while let Some((plan, state)) = session.next() {
         let number = session.progress.completed.len() as u64 + 1;
         if state == RunState::ToFly {
-            flyer.show(&format!(
-                "Run {number} of {total}: press Enter in the terminal to fly it (q to stop)"
-            ));
-            write!(
-                out,
-                "\nRun {number} of {total}: press Enter to fly it, or q and Enter to stop here.\n> "
-            )?;
-            out.flush()?;
-            let mut line = String::new();
-            if input.read_line(&mut line)? == 0 || line.trim().eq_ignore_ascii_case("q") {
-                writeln!(out, "Stopped. Resume with the same command.")?;
-                return Ok(());
+            if let Some(r) = rater.as_deref_mut() {
+                flyer.show(&format!(
+                    "Run {number} of {total}: fly it or stop, {}",
+                    r.place()
+                ));
+                if !r.run_prompt(number, total, out)? {
+                    writeln!(out, "Stopped. Resume with the same command.")?;
+                    return Ok(());
+                }
             }
             let d = session.prepare_run_dir(plan.index)?;
             let sc = scenario_for(&ci.setup, &plan)?;
@@ -556,49 +744,71 @@ fn fly_session<R: BufRead, W: Write>(
                 "Run {number} flown ({} approach).",
                 plan.rules.as_str().to_uppercase()
             )?;
-        } else {
+        } else if let Some(r) = rater.as_deref_mut() {
             flyer.show(&format!(
-                "Run {number}: answer the questionnaire in the terminal"
+                "Run {number}: answer the questionnaire {}",
+                r.place()
             ));
             writeln!(
                 out,
                 "\nRun {number} of {total} was flown but not rated: the questionnaire again."
             )?;
         }
-        let Some(answers) = questionnaire::ask(
-            input,
-            out,
-            pilot,
-            plan.index,
-            number,
-            flyer.flown_by(),
-            &utc_now(),
-        )?
-        else {
-            writeln!(
-                out,
-                "\nStopped during the questionnaire: run {number} will be asked again on resume."
-            )?;
-            return Ok(());
+        let rated = match rater.as_deref_mut() {
+            None => session.complete_unrated(&plan)?,
+            Some(r) => {
+                let now = utc_now();
+                let who = Who {
+                    pilot,
+                    run_index: plan.index,
+                    run_number: number,
+                    flown_by: flyer.flown_by(),
+                    answered_by: questionnaire::ANSWERED_BY_PILOT,
+                    answered_utc: &now,
+                };
+                let Some(answers) = r.ask(&who, out)? else {
+                    writeln!(
+                        out,
+                        "\nStopped during the questionnaire: run {number} will be asked again on resume."
+                    )?;
+                    return Ok(());
+                };
+                if answers.answered_by != questionnaire::ANSWERED_BY_PILOT {
+                    writeln!(
+                        out,
+                        "Answered by {}: stored, not counted as a pilot's rating.",
+                        answers.answered_by
+                    )?;
+                }
+                session.complete(&plan, &answers)?
+            }
         };
-        let rated = session.complete(&plan, &answers)?;
         writeln!(
             out,
-            "Stored: max bank {}, outcome {}.",
+            "Stored: max bank {}, outcome {}, {}.",
             rated
                 .result
                 .metrics
                 .max_bank_deg
                 .map(|b| format!("{b:.1} deg"))
                 .unwrap_or_else(|| "- (the vortex was never felt)".into()),
-            rated.result.outcome.as_str()
+            rated.result.outcome.as_str(),
+            rated.result.hazard.as_str()
         )?;
     }
-    writeln!(
-        out,
-        "\nCampaign complete: {total} runs rated. Analyse with `wakesim analyze {}`.",
-        dir.display()
-    )?;
+    if rater.is_some() {
+        writeln!(
+            out,
+            "\nCampaign complete: {total} runs rated. Analyse with `wakesim analyze {}`.",
+            dir.display()
+        )?;
+    } else {
+        writeln!(
+            out,
+            "\nCampaign complete: {total} runs flown by the pilot model, unrated. Analyse with `wakesim analyze {}`.",
+            dir.display()
+        )?;
+    }
     flyer.show("Campaign complete");
     Ok(())
 }
@@ -735,7 +945,16 @@ pub fn analyze(a: AnalyzeArgs) -> Result<()> {
             }
         }
     }
-    let report = analysis::analyze(&runs, boundary, &histories)?;
+    let mut report = analysis::analyze(&runs, boundary, &histories)?;
+    let notes: Vec<String> = loaded.iter().filter_map(LoadedDir::left_out_note).collect();
+    if !notes.is_empty() {
+        report.markdown.push_str(
+            "\n## Runs left out\n\nOnly a pilot's ratings are ratings: answers from a script (`campaign fly --terminal` fed from a file) and answered pilot-model runs of older sessions are in no figure, fit or count.\n\n",
+        );
+        for n in &notes {
+            report.markdown.push_str(&format!("- {n}\n"));
+        }
+    }
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
     for f in &report.figures {
@@ -746,6 +965,9 @@ pub fn analyze(a: AnalyzeArgs) -> Result<()> {
     std::fs::write(&rp, &report.markdown)
         .with_context(|| format!("cannot write {}", rp.display()))?;
     outln!("{} runs from {} directories.", runs.len(), loaded.len());
+    for n in &notes {
+        outln!("{n}");
+    }
     outln!("Hazard boundaries the data support (max bank against encounter altitude, 200-500 ft):");
     for b in &report.boundaries {
         outln!("  {}", b.describe());
@@ -782,6 +1004,7 @@ mod tests {
             message: String::new(),
             schedule: None,
             duration_s: None,
+            asking: None,
         }
     }
 
@@ -823,9 +1046,7 @@ mod tests {
         // Next run: the run is done, the window asks for the questionnaire.
         d.flight_ended(EndedBy::NextRun).unwrap();
         assert_eq!(answer.try_recv().unwrap().unwrap(), RunEnd::Flown);
-        assert!(
-            matches!(d.next().unwrap(), Step::Wait(m) if m == "Run 3 complete: answer the questionnaire in the terminal")
-        );
+        assert!(matches!(d.next().unwrap(), Step::Wait(m) if m == "Run 3 complete"));
         // Quitting during a run stops the session.
         let (reply, answer) = bounded(1);
         tx.send(ToCockpit::Fly(Box::new(request(&run_dir, reply))))

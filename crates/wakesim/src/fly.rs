@@ -33,9 +33,10 @@ use crate::run::{print_summary, resolve_for_recording};
 use crate::view::{ViewSetup, blend};
 use crate::window::Session as _;
 use anyhow::{Context, Result, anyhow, bail};
+use campaign::cab::CabInput;
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use flight::PilotControls;
-use input::{CockpitInput, Command, ControlsConfig, JoystickPoller};
+use input::{CockpitInput, Command, ControlsConfig, JoystickPoller, MenuMove, MenuStick};
 use pacing::{Clock, LoopControl, Pacer, PacerConfig, RealClock, RunOutcome, run_fixed_rate};
 use rundir::{RunInfo, RunWriter};
 use serde_json::{Map, Value};
@@ -245,6 +246,12 @@ pub trait Director {
     fn flight_ended(&mut self, ended_by: EndedBy) -> Result<()>;
     /// Called on every pass of the event loop while no flight runs.
     fn next(&mut self) -> Result<Step>;
+    /// A questionnaire input between flights (keys, stick steps, menu buttons).
+    fn menu(&mut self, _input: CabInput) {}
+    /// What to draw over the outside view between flights.
+    fn overlay(&self) -> Option<cockpit::Overlay> {
+        None
+    }
 }
 
 /// Settings every flight of a session shares.
@@ -592,10 +599,17 @@ impl<D: Director> WindowSession<D> {
             return Ok(false);
         }
         while let Ok(cmd) = self.idle_commands.try_recv() {
-            // Escape between flights (a campaign waiting on the terminal) closes the window.
-            if cmd == Command::Quit && self.flight.is_none() {
-                self.close();
-                return Ok(false);
+            if self.flight.is_some() {
+                continue;
+            }
+            match cmd {
+                // Escape between flights (a campaign waiting on the pilot) closes the window.
+                Command::Quit => {
+                    self.close();
+                    return Ok(false);
+                }
+                Command::Menu(m) => self.director.menu(cab_input(m)),
+                _ => {}
             }
         }
         if self.flight.as_ref().is_some_and(|f| f.sim.is_finished())
@@ -643,13 +657,31 @@ impl<D: Director> crate::window::Session for WindowSession<D> {
             None => {
                 let mut s = self.last.clone().unwrap_or_default();
                 s.status_text = self.message.clone();
+                s.overlay = self.director.overlay();
                 s
             }
         }
     }
 
     fn key(&mut self, code: String, pressed: bool) {
+        // Between flights the keys answer the questionnaire and do not move the controls;
+        // Escape still reaches the input thread (it closes the window), and every release does
+        // (a key held from the flight is let go).
+        if pressed && self.flight.is_none() && code != "Escape" {
+            if let Some(i) = cab_key(&code) {
+                self.director.menu(i);
+            }
+            return;
+        }
         let _ = self.to_input.send(ToInput::Key(code, pressed));
+    }
+
+    fn text(&mut self, text: &str) {
+        if self.flight.is_none() {
+            for c in text.chars().filter(|c| !c.is_control()) {
+                self.director.menu(CabInput::Text(c));
+            }
+        }
     }
 
     fn focus_lost(&mut self) {
@@ -750,6 +782,31 @@ impl LiveFrames {
     }
 }
 
+/// The questionnaire's input for a winit key name between flights (the characters typed come
+/// as text).
+pub(crate) fn cab_key(code: &str) -> Option<CabInput> {
+    Some(match code {
+        "ArrowUp" => CabInput::Up,
+        "ArrowDown" => CabInput::Down,
+        "ArrowLeft" => CabInput::Left,
+        "ArrowRight" => CabInput::Right,
+        "Enter" | "NumpadEnter" => CabInput::Select,
+        "Backspace" => CabInput::Back,
+        _ => return None,
+    })
+}
+
+fn cab_input(m: MenuMove) -> CabInput {
+    match m {
+        MenuMove::Up => CabInput::Up,
+        MenuMove::Down => CabInput::Down,
+        MenuMove::Left => CabInput::Left,
+        MenuMove::Right => CabInput::Right,
+        MenuMove::Select => CabInput::Select,
+        MenuMove::Back => CabInput::Back,
+    }
+}
+
 fn input_thread(
     mut input: CockpitInput,
     devices: bool,
@@ -759,6 +816,8 @@ fn input_thread(
 ) {
     let mut joy = devices.then(JoystickPoller::new);
     let mut target: Option<Sender<InputMsg>> = None;
+    // Between flights the stick steps through the questionnaire (one push, one step).
+    let mut stick = MenuStick::new(&input.config().menu);
     let period = Duration::from_millis(2);
     let mut last = Instant::now();
     loop {
@@ -776,7 +835,10 @@ fn input_thread(
                     input.drain_commands().for_each(drop);
                     target = Some(tx);
                 }
-                Ok(ToInput::Detach) => target = None,
+                Ok(ToInput::Detach) => {
+                    target = None;
+                    stick.disarm();
+                }
                 Err(TryRecvError::Empty) => break,
                 Err(TryRecvError::Disconnected) => return,
             }
@@ -803,10 +865,17 @@ fn input_thread(
                 if !sent {
                     // The flight has ended; the session attaches the next one.
                     target = None;
+                    stick.disarm();
                 }
             }
             None => {
-                for cmd in cmds {
+                // Only a device moves the stick between flights (the keys answer directly).
+                let step = if devices {
+                    stick.update(c.column, c.wheel).map(Command::Menu)
+                } else {
+                    None
+                };
+                for cmd in cmds.into_iter().chain(step) {
                     let _ = idle.send(cmd);
                 }
             }
@@ -872,6 +941,7 @@ fn sim_thread(
                 InputMsg::Command(Command::Quit) => Some(EndedBy::Quit),
                 InputMsg::Command(Command::Reset) => Some(EndedBy::Reset),
                 InputMsg::Command(Command::NextRun) => Some(EndedBy::NextRun),
+                InputMsg::Command(Command::Menu(_)) => None,
             };
             if end.is_some() {
                 ended = end;

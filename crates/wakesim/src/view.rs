@@ -248,6 +248,7 @@ impl ViewSetup {
             vortex_cores,
             smoke: self.smoke,
             status_text: status,
+            overlay: None,
         }
     }
 }

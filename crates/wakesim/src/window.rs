@@ -20,6 +20,9 @@ pub trait Session {
     fn current(&mut self) -> CockpitState;
     /// A key went down or up (winit `KeyCode` name).
     fn key(&mut self, code: String, pressed: bool);
+    /// Text typed (winit's text of a key press: letters with shift, digits), for the
+    /// questionnaire's free-text answers and answer keys between flights.
+    fn text(&mut self, _text: &str) {}
     /// The window lost the focus: keys released meanwhile never arrive.
     fn focus_lost(&mut self);
     /// Move the session on; called on every pass of the event loop. `Ok(false)`: it is over.
@@ -123,12 +126,21 @@ impl<S: Session> ApplicationHandler for App<'_, S> {
                         physical_key: PhysicalKey::Code(code),
                         state,
                         repeat,
+                        text,
                         ..
                     },
                 ..
-            } if !repeat => {
-                self.session
-                    .key(format!("{code:?}"), state == ElementState::Pressed);
+            } => {
+                // Text repeats while a key is held (typing); controls take edges only.
+                if state == ElementState::Pressed
+                    && let Some(t) = &text
+                {
+                    self.session.text(t);
+                }
+                if !repeat {
+                    self.session
+                        .key(format!("{code:?}"), state == ElementState::Pressed);
+                }
             }
             WindowEvent::Focused(false) => self.session.focus_lost(),
             WindowEvent::RedrawRequested => {
