@@ -113,34 +113,43 @@ const PILOT_MODEL_FLY: [&str; 8] = [
     "--pilot-model",
 ];
 
-/// The two-run campaign flown by the pilot model into `s`, answered by script.
+/// The two-run campaign flown by the pilot model into `s`. Its stdin is empty: the pilot model
+/// needs no Enter presses and answers no questionnaire.
 fn fly_two_runs_with_the_pilot_model(dir: &std::path::Path) -> std::process::Output {
     fs::write(dir.join("two.toml"), two_run_campaign()).unwrap();
-    let o = wakesim_stdin(dir, &PILOT_MODEL_FLY, TWO_RUN_ANSWERS, &[]);
+    let o = wakesim_stdin(dir, &PILOT_MODEL_FLY, "", &[]);
     assert!(o.status.success(), "{}\n{}", stderr(&o), stdout(&o));
     o
 }
 
 #[test]
-fn campaign_fly_with_the_pilot_model_rates_both_runs_and_resumes_done() {
+fn campaign_fly_with_the_pilot_model_stores_both_runs_unrated_and_resumes_done() {
     let d = tempfile::tempdir().unwrap();
     let o = fly_two_runs_with_the_pilot_model(d.path());
     assert!(
-        stdout(&o).contains("Campaign complete: 2 runs rated"),
+        stdout(&o).contains("Campaign complete: 2 runs flown by the pilot model, unrated"),
         "{}",
         stdout(&o)
     );
-    for (run, hazardous) in [("run-00000", false), ("run-00001", true)] {
+    assert!(!stdout(&o).contains("press Enter"), "{}", stdout(&o));
+    for run in ["run-00000", "run-00001"] {
         let dir = d.path().join("s/runs").join(run);
-        let a: serde_json::Value =
-            serde_json::from_slice(&fs::read(dir.join("answers.json")).unwrap()).unwrap();
-        assert_eq!(a["hazardous"], hazardous, "{a}");
-        assert!(
-            a["flown_by"].as_str().unwrap().contains("pilot model"),
-            "{a}"
-        );
-        assert!(dir.join("result.json").exists());
+        // No answers: the pilot model rates nothing; its class is the campaign's criteria'.
+        assert!(!dir.join("answers.json").exists(), "{run}");
+        let r: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.join("result.json")).unwrap()).unwrap();
+        assert!(r["answers"].is_null(), "{r}");
+        assert!(r["result"]["hazard"].is_string(), "{r}");
     }
+    // `analyze` reads them as unmanned runs (no boundary fitted to pilot ratings).
+    let o = wakesim(d.path(), &["analyze", "s", "--out", "rep", "--no-history"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("2 runs from 1 directories"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(!stdout(&o).contains(" rated runs"), "{}", stdout(&o));
     // Resuming a complete session flies nothing and asks nothing.
     let o = wakesim_stdin(d.path(), &PILOT_MODEL_FLY, "", &[]);
     assert!(o.status.success(), "{}", stderr(&o));

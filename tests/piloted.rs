@@ -232,6 +232,7 @@ fn campaign_flown_in_the_cockpit_records_and_rates_each_run() {
             "wheel.csv",
             "--size",
             "320x200",
+            "--terminal",
         ],
         TWO_RUN_ANSWERS,
         &[("DISPLAY", &display)],
@@ -268,6 +269,8 @@ fn campaign_flown_in_the_cockpit_records_and_rates_each_run() {
         let a: serde_json::Value =
             serde_json::from_slice(&fs::read(dir.join("answers.json")).unwrap()).unwrap();
         assert_eq!(a["flown_by"], "pilot", "{a}");
+        // Piped in, not typed at a terminal: stored as the script's, never a pilot's rating.
+        assert_eq!(a["answered_by"], "script", "{a}");
         assert_eq!(a["pilot"], "A");
         assert_eq!(a["hazardous"], hazardous, "{a}");
         assert_eq!(a["description"], description, "{a}");
