@@ -1008,6 +1008,85 @@ mod tests {
         }
     }
 
+    /// The window path: the campaign thread's prompt and questionnaire go to the director,
+    /// the window's keys (as `WindowSession::key` maps them) and typed text answer them, the
+    /// overlay shows while asked, and the answers come back as the pilot's.
+    #[test]
+    fn the_window_asks_the_run_prompt_and_the_questionnaire_answered_by_keys() {
+        let (tx, rx) = unbounded();
+        let mut d = director(rx);
+        let mut rater = WindowRater { tx };
+        let campaign = std::thread::spawn(move || {
+            let mut out = Vec::new();
+            let fly = rater.run_prompt(2, 8, &mut out).unwrap();
+            let who = Who {
+                pilot: "A",
+                run_index: 5,
+                run_number: 2,
+                flown_by: "pilot",
+                answered_by: questionnaire::ANSWERED_BY_PILOT,
+                answered_utc: "t",
+            };
+            (fly, rater.ask(&who, &mut out).unwrap())
+        });
+        let mut wait_for_overlay = |d: &mut CampaignDirector| {
+            while d.overlay().is_none() {
+                assert!(matches!(d.next().unwrap(), Step::Wait(_)));
+                std::thread::yield_now();
+            }
+            d.overlay().unwrap()
+        };
+        let o = wait_for_overlay(&mut d);
+        assert!(
+            o.question.contains("Run 2 of 8") && o.highlighted == 0,
+            "{o:?}"
+        );
+        assert!(o.help.contains("Trigger") && o.help.contains("Backspace"));
+        d.menu(fly::cab_key("Enter").unwrap());
+        let o = wait_for_overlay(&mut d);
+        assert!(o.question.starts_with("(1)"), "{o:?}");
+        assert_eq!(o.text_field.as_deref(), Some(""));
+        for c in "roll".chars() {
+            d.menu(CabInput::Text(c));
+        }
+        assert_eq!(d.overlay().unwrap().text_field.as_deref(), Some("roll"));
+        for k in ["Enter", "ArrowDown", "Enter"] {
+            d.menu(fly::cab_key(k).unwrap());
+        }
+        // (3) yes by its key, (4) ground impact, (5) no comment, the scale by digits, store.
+        for c in "yg".chars() {
+            d.menu(CabInput::Text(c));
+        }
+        d.menu(fly::cab_key("Enter").unwrap());
+        for c in "4321".chars() {
+            d.menu(CabInput::Text(c));
+        }
+        assert!(d.overlay().unwrap().question.starts_with("Store"));
+        d.menu(fly::cab_key("Enter").unwrap());
+        let (fly_it, answers) = campaign.join().unwrap();
+        assert!(fly_it);
+        let a = answers.unwrap();
+        assert_eq!(
+            (a.description.as_str(), a.answered_by.as_str()),
+            ("roll", "pilot")
+        );
+        assert_eq!(a.continue_or_abort, questionnaire::ContinueOrAbort::Aborted);
+        assert_eq!(
+            a.primary_hazard,
+            Some(questionnaire::PrimaryHazard::GroundImpact)
+        );
+        assert_eq!((a.rating.aircraft_control, a.rating.hazard), (4, 1));
+        assert!(d.overlay().is_none(), "nothing asked: no overlay");
+        // A window that goes away while asking stops the session (nothing stored).
+        let (tx, rx) = unbounded();
+        let mut rater = WindowRater { tx };
+        let campaign = std::thread::spawn(move || rater.run_prompt(1, 1, &mut Vec::new()));
+        let mut d = director(rx);
+        wait_for_overlay(&mut d);
+        drop(d);
+        assert!(!campaign.join().unwrap().unwrap());
+    }
+
     #[test]
     fn a_run_is_reset_into_a_side_dir_then_done_and_the_campaign_ends_with_its_thread() {
         let (tx, rx) = unbounded();
