@@ -275,7 +275,7 @@ enum ToCockpit {
 enum Form {
     Prompt(RunPrompt),
     Questions {
-        q: CabQuestionnaire,
+        q: Box<CabQuestionnaire>,
         flown_by: String,
     },
 }
@@ -372,7 +372,11 @@ impl Rater for WindowRater {
         )?;
         out.flush()?;
         let form = Form::Questions {
-            q: CabQuestionnaire::new(who.pilot, who.run_index, who.run_number),
+            q: Box::new(CabQuestionnaire::new(
+                who.pilot,
+                who.run_index,
+                who.run_number,
+            )),
             flown_by: who.flown_by.to_string(),
         };
         Ok(match self.ask_window(form) {
@@ -1029,7 +1033,7 @@ mod tests {
             };
             (fly, rater.ask(&who, &mut out).unwrap())
         });
-        let mut wait_for_overlay = |d: &mut CampaignDirector| {
+        let wait_for_overlay = |d: &mut CampaignDirector| {
             while d.overlay().is_none() {
                 assert!(matches!(d.next().unwrap(), Step::Wait(_)));
                 std::thread::yield_now();
