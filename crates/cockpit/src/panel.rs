@@ -518,11 +518,23 @@ pub fn overlay_geometry(layout: &PanelLayout, overlay: &Overlay) -> OverlayGeome
     let margin = (0.04 * o.width_px.min(o.height_px)).round();
     let (x, y) = (o.x_px + margin, o.y_px + margin);
     let (w, h) = (o.width_px - 2.0 * margin, o.height_px - 2.0 * margin);
-    let lines = 4 + overlay.options.len() + usize::from(overlay.text_field.is_some());
-    // Text size: as large as fits the lines, from 9 px on a tiny window to 22 px on a big one.
-    let px = (h / (1.6 * lines as f64 + 1.0)).clamp(9.0, 22.0);
+    let field = usize::from(overlay.text_field.is_some());
+    // Text size: as large as fits the lines (title, the question wrapped to as many lines as it
+    // takes at that size, up to `MAX_QUESTION_LINES`, the text field, the answers, the help),
+    // from 9 px on a tiny window to 22 px on a big one. The wrap depends on the size and the
+    // size on the wrap: two rounds settle it.
+    let size = |question_lines: usize| {
+        let lines = 3 + question_lines + overlay.options.len() + field;
+        (h / (1.6 * lines as f64 + 1.0)).clamp(9.0, 22.0)
+    };
+    let mut px = size(1);
+    let mut question_lines = 1;
+    for _ in 0..2 {
+        question_lines = wrap_words(&overlay.question, chars_per_line(w, px)).len();
+        px = size(question_lines);
+    }
     let pitch = 1.6 * px;
-    let rows_top = y + 0.6 * px + pitch * (2.0 + f64::from(u8::from(overlay.text_field.is_some())));
+    let rows_top = y + 0.6 * px + pitch * ((1 + question_lines + field) as f64);
     OverlayGeometry {
         rect: PixelRect {
             x_px: x,
@@ -533,7 +545,46 @@ pub fn overlay_geometry(layout: &PanelLayout, overlay: &Overlay) -> OverlayGeome
         text_px: px,
         rows_top_px: rows_top,
         row_pitch_px: pitch,
+        question_lines,
     }
+}
+
+/// The most lines a question wraps to; a longer one ends in "...".
+const MAX_QUESTION_LINES: usize = 3;
+
+/// How many characters of the sans font fit a line of the overlay at a text size (its glyphs
+/// are about half as wide as tall on average).
+fn chars_per_line(width_px: f64, text_px: f64) -> usize {
+    ((width_px - 2.0 * text_px) / (0.5 * text_px)).max(8.0) as usize
+}
+
+/// Break a question into lines of at most `max_chars` at spaces (a word longer than a line is
+/// cut), at most `MAX_QUESTION_LINES`, the last clipped.
+fn wrap_words(s: &str, max_chars: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in s.split_whitespace() {
+        let n = cur.chars().count();
+        if n > 0 && n + 1 + word.chars().count() > max_chars {
+            lines.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    if !cur.is_empty() || lines.is_empty() {
+        lines.push(cur);
+    }
+    if lines.len() > MAX_QUESTION_LINES {
+        let rest = lines[MAX_QUESTION_LINES - 1..].join(" ");
+        lines.truncate(MAX_QUESTION_LINES - 1);
+        lines.push(rest);
+    }
+    lines
+        .into_iter()
+        .map(|l| clip_chars(&l, max_chars))
+        .collect()
 }
 
 /// The overlay's layout.
@@ -544,6 +595,8 @@ pub struct OverlayGeometry {
     /// Top of answer row 0.
     pub rows_top_px: f64,
     pub row_pitch_px: f64,
+    /// Lines the question wraps to.
+    pub question_lines: usize,
 }
 
 impl OverlayGeometry {
@@ -594,8 +647,7 @@ fn draw_overlay(cx: &mut Ctx<'_>, layout: &PanelLayout, o: &Overlay) {
         palette::overlay_text(),
     );
     let px = g.text_px as f32;
-    // Sans glyphs are about half as wide as tall on average.
-    let max_chars = ((w - 2.0 * px) / (0.5 * px)).max(8.0) as usize;
+    let max_chars = chars_per_line(r.width_px, g.text_px);
     let left = x + px;
     let line = |k: f32| r.y_px as f32 + 0.6 * px + (k + 0.5) * 1.6 * px;
     cx.text_d(
@@ -606,16 +658,20 @@ fn draw_overlay(cx: &mut Ctx<'_>, layout: &PanelLayout, o: &Overlay) {
         palette::overlay_dim(),
         &clip_chars(&o.title, max_chars + max_chars / 4),
     );
-    cx.text_d(
-        FontKind::Sans,
-        px,
-        Vec2::new(left, line(1.0)),
-        Align::Left,
-        palette::overlay_text(),
-        &clip_chars(&o.question, max_chars),
-    );
+    let question = wrap_words(&o.question, max_chars);
+    for (k, q) in question.iter().enumerate() {
+        cx.text_d(
+            FontKind::Sans,
+            px,
+            Vec2::new(left, line(1.0 + k as f32)),
+            Align::Left,
+            palette::overlay_text(),
+            q,
+        );
+    }
+    let field_line = 1.0 + question.len() as f32;
     if let Some(t) = &o.text_field {
-        let (top, h) = (line(2.0) - 0.7 * px, 1.4 * px);
+        let (top, h) = (line(field_line) - 0.7 * px, 1.4 * px);
         cx.d.rect(left, top, w - 2.0 * px, h, palette::overlay_field());
         // The end of what is typed shows, with a cursor.
         let n = t.chars().count();
@@ -626,7 +682,7 @@ fn draw_overlay(cx: &mut Ctx<'_>, layout: &PanelLayout, o: &Overlay) {
         cx.text_d(
             FontKind::Mono,
             0.9 * px,
-            Vec2::new(left + 0.3 * px, line(2.0)),
+            Vec2::new(left + 0.3 * px, line(field_line)),
             Align::Left,
             palette::overlay_text(),
             &format!("{}_", clip_chars(&shown, max_chars)),
@@ -1865,6 +1921,27 @@ fn draw_gear(cx: &mut Ctx<'_>, c: Vec2, r: f32, s: &CockpitState) {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn a_long_question_wraps_at_spaces_and_a_too_long_one_ends_clipped() {
+        let q = "(2) Would you have continued on normal flight or aborted the task if this encounter occurred in flight?";
+        let lines = wrap_words(q, 40);
+        assert!(
+            lines.len() > 1 && lines.len() <= MAX_QUESTION_LINES,
+            "{lines:?}"
+        );
+        assert!(lines.iter().all(|l| l.chars().count() <= 40), "{lines:?}");
+        assert_eq!(
+            lines.join(" "),
+            q,
+            "nothing lost when it fits in three lines"
+        );
+        let short = wrap_words(q, 20);
+        assert_eq!(short.len(), MAX_QUESTION_LINES);
+        assert!(short[2].ends_with("..."), "{short:?}");
+        assert_eq!(wrap_words("", 10), vec![String::new()]);
+    }
+
     use super::*;
 
     #[test]
