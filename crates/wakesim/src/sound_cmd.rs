@@ -102,16 +102,14 @@ pub struct SoundColumns {
 
 impl SoundColumns {
     pub fn resolve(names: &[String], origin: &str) -> Result<SoundColumns> {
-        let mut index = Vec::with_capacity(SoundInput::COLUMNS.len());
-        for c in SoundInput::COLUMNS {
-            match names.iter().position(|n| n == c) {
-                Some(i) => index.push(i),
-                None => bail!(
-                    "{origin}:1: header: no column `{c}`: the sound needs it (expected a timeseries.csv written by wakesim run, replay or fly)"
-                ),
-            }
-        }
-        Ok(SoundColumns { index })
+        Ok(SoundColumns {
+            index: crate::timeseries::resolve_columns(
+                names,
+                SoundInput::COLUMNS,
+                origin,
+                "the sound",
+            )?,
+        })
     }
 
     pub fn input(&self, row: &[f64]) -> SoundInput {

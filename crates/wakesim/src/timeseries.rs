@@ -121,6 +121,26 @@ impl TimeseriesRows {
     }
 }
 
+/// The positions of `wanted` in a recording's header, resolved once; a column it lacks is an
+/// error naming the file, the column and who needs it.
+pub fn resolve_columns(
+    names: &[String],
+    wanted: &[&str],
+    origin: &str,
+    needed_by: &str,
+) -> Result<Vec<usize>> {
+    wanted
+        .iter()
+        .map(|c| {
+            names.iter().position(|n| n == c).with_context(|| {
+                format!(
+                    "{origin}:1: header: no column `{c}`: {needed_by} needs it (expected a timeseries.csv written by wakesim run, replay or fly)"
+                )
+            })
+        })
+        .collect()
+}
+
 /// Some columns of a recording for the rows of a time window, and what the whole file said.
 pub struct Timeseries {
     pub names: Vec<String>,

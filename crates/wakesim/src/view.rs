@@ -4,7 +4,7 @@
 //! (`wakesim render`). The same tick gives the same `CockpitState` either way (tested), so a
 //! rendered frame is exactly what the pilot saw at that moment.
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use cockpit::{
     CockpitState, FdInputs, FlightDirectorConfig, GearPosition, Runway, VortexCore, flight_director,
 };
@@ -107,16 +107,14 @@ impl CockpitColumns {
     /// Resolve [`CockpitTick::COLUMNS`] in a header; a column it lacks is an error naming the
     /// file (`origin`) and the column.
     pub fn resolve(names: &[String], origin: &str) -> Result<CockpitColumns> {
-        let mut index = Vec::with_capacity(CockpitTick::COLUMNS.len());
-        for c in CockpitTick::COLUMNS {
-            match names.iter().position(|n| n == c) {
-                Some(i) => index.push(i),
-                None => bail!(
-                    "{origin}:1: header: no column `{c}`: the cockpit needs it (expected a timeseries.csv written by wakesim run, replay or fly)"
-                ),
-            }
-        }
-        Ok(CockpitColumns { index })
+        Ok(CockpitColumns {
+            index: crate::timeseries::resolve_columns(
+                names,
+                CockpitTick::COLUMNS,
+                origin,
+                "the cockpit",
+            )?,
+        })
     }
 
     /// The tick of one row (a row of the header `resolve` was given).
