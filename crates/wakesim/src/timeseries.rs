@@ -33,11 +33,17 @@ impl TimeseriesRows {
         reader
             .read_line(&mut header)
             .with_context(|| format!("{origin}:1: cannot read as UTF-8 text"))?;
+        let bytes = header.len() as u64;
         let header = header.trim_end_matches(['\n', '\r']);
+        // A spreadsheet's byte-order mark and quoted names read as the plain header.
+        let header = header.strip_prefix('\u{feff}').unwrap_or(header);
         if header.trim().is_empty() {
             bail!("{origin}:1: empty file: expected a header line");
         }
-        let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let names: Vec<String> = fields(header, origin, 1)?
+            .iter()
+            .map(|s| s.trim().to_string())
+            .collect();
         if names.first().map(String::as_str) != Some("t_s") {
             bail!("{origin}:1: header: expected `t_s` as the first column of a timeseries.csv");
         }
@@ -48,7 +54,7 @@ impl TimeseriesRows {
             reader,
             line: 1,
             buf: String::new(),
-            bytes: header.len() as u64,
+            bytes,
         })
     }
 
@@ -86,7 +92,8 @@ impl TimeseriesRows {
                 continue;
             }
             self.row.clear();
-            for (k, v) in l.split(',').enumerate() {
+            let split = fields(l, &self.origin, self.line)?;
+            for (k, v) in split.iter().enumerate() {
                 let Some(name) = self.names.get(k) else {
                     break;
                 };
@@ -100,7 +107,7 @@ impl TimeseriesRows {
                 })?;
                 self.row.push(x);
             }
-            let fields = l.split(',').count();
+            let fields = split.len();
             if fields != self.names.len() {
                 bail!(
                     "{}:{}: row: {fields} fields where the header has {}; expected one value per column (a truncated or damaged line)",
@@ -139,6 +146,27 @@ pub fn resolve_columns(
             })
         })
         .collect()
+}
+
+/// The fields of one line: split at commas, or, when the line has quotes (as a spreadsheet that
+/// re-saved the file writes them), read by the `csv` crate.
+fn fields<'a>(line: &'a str, origin: &str, n: usize) -> Result<Vec<std::borrow::Cow<'a, str>>> {
+    if !line.contains('"') {
+        return Ok(line.split(',').map(std::borrow::Cow::Borrowed).collect());
+    }
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line.as_bytes());
+    match r.records().next() {
+        Some(Ok(rec)) => Ok(rec
+            .iter()
+            .map(|f| std::borrow::Cow::Owned(f.to_string()))
+            .collect()),
+        Some(Err(e)) => {
+            bail!("{origin}:{n}: row: not readable as CSV ({e}); expected comma-separated values")
+        }
+        None => Ok(Vec::new()),
+    }
 }
 
 /// Some columns of a recording for the rows of a time window, and what the whole file said.
@@ -289,6 +317,24 @@ mod tests {
             .err()
             .unwrap();
         assert!(e.to_string().contains("no column `nope`"), "{e}");
+    }
+
+    #[test]
+    fn a_recording_re_saved_by_a_spreadsheet_reads_as_the_original() {
+        let plain = "t_s,a,b\n0,1,\n0.5,2,3\n";
+        let excel = "\u{feff}\"t_s\",\"a\",\"b\"\r\n0,\"1\",\r\n0.5,2,\"3\"\r\n";
+        let (p, e) = (
+            Timeseries::parse(plain, "p.csv").unwrap(),
+            Timeseries::parse(excel, "e.csv").unwrap(),
+        );
+        assert_eq!(p.names, e.names);
+        assert_eq!(p.rows.len(), e.rows.len());
+        for (x, y) in p.rows.iter().zip(&e.rows) {
+            assert_eq!(
+                x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                y.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            );
+        }
     }
 
     #[test]
