@@ -197,9 +197,10 @@ fn documented_recipe() -> (String, String) {
     (blocks[0].to_string(), blocks[1].to_string())
 }
 
-/// 16 runs: one Table V cell, both vortices, 4 replicates, no turbulence.
+/// 48 runs: one Table V cell, both vortices, 12 replicates, no turbulence (12 runs a shard, so
+/// that a task runs long enough to be caught mid-shard on a quiet, fast machine).
 fn campaign() -> String {
-    one_cell_campaign(4)
+    one_cell_campaign(12)
 }
 
 #[test]
@@ -252,7 +253,10 @@ fn the_documented_slurm_array_with_a_requeued_task_equals_one_machine_byte_for_b
     );
     let job = stdout(&o).trim().to_string();
 
-    // Requeue task 1 while it runs, once it has written part of its shard.
+    // Requeue task 1 while it runs, once it has written part of its shard. On a machine fast
+    // enough to finish the shard between two looks, requeue the finished task instead (Slurm
+    // requeues a finished batch job too): its second copy then resumes a complete shard, which
+    // must equally neither duplicate nor lose a run.
     let task1 = format!("{job}_1");
     let shard1 = work.join("sweeps/small/shard-1/results.csv");
     let t0 = Instant::now();
@@ -260,16 +264,19 @@ fn the_documented_slurm_array_with_a_requeued_task_equals_one_machine_byte_for_b
         let rows = fs::read_to_string(&shard1)
             .map(|t| t.lines().count())
             .unwrap_or(0);
-        if cluster.state(&task1) == "RUNNING" && rows >= 2 {
+        let state = cluster.state(&task1);
+        if (state == "RUNNING" && rows >= 2) || (rows >= 2 && state.is_empty()) {
+            if state.is_empty() {
+                eprintln!("task 1 finished before it was seen running: requeued after the end");
+            }
             break;
         }
         assert!(
             t0.elapsed() < Duration::from_secs(300),
-            "task 1 never ran: {}\n{}",
-            cluster.state(&task1),
+            "task 1 never ran: {state}\n{}",
             cluster.logs()
         );
-        std::thread::sleep(Duration::from_millis(100));
+        std::thread::sleep(Duration::from_millis(20));
     }
     let o = cluster.cmd("scontrol", &["requeue", &task1]);
     assert!(o.status.success(), "requeue: {}", stderr(&o));
