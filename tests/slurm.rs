@@ -265,7 +265,7 @@ fn the_documented_slurm_array_with_a_requeued_task_equals_one_machine_byte_for_b
             .map(|t| t.lines().count())
             .unwrap_or(0);
         let state = cluster.state(&task1);
-        if (state == "RUNNING" && rows >= 2) || (rows >= 2 && state.is_empty()) {
+        if rows >= 2 && (state == "RUNNING" || state.is_empty()) {
             if state.is_empty() {
                 eprintln!("task 1 finished before it was seen running: requeued after the end");
             }
