@@ -11,7 +11,7 @@
 use crate::error::{CampaignError, Result};
 use crate::hazard::{HazardClass, Outcome};
 use crate::matrix::RunPlan;
-use crate::metrics::metrics_from_timeseries;
+use crate::metrics::{Metrics, metrics_from_timeseries};
 use crate::questionnaire::{Answers, ContinueOrAbort};
 use crate::runner::{RunResult, RunSetup, crash_outcome};
 use crate::sweep::{CAMPAIGN_FILE, PILOT_FILE, SCENARIO_FILE};
@@ -210,12 +210,7 @@ impl<'a> FlySession<'a> {
     /// Store the answers of a flown run: metrics from its recording, outcome from its summary
     /// and the answers, hazard from question 3. Then mark the run done.
     pub fn complete(&mut self, plan: &RunPlan, answers: &Answers) -> Result<RatedRun> {
-        let d = self.run_dir(plan.index);
-        let sp = d.join("scenario.toml");
-        let scenario = sim::Scenario::from_toml(&read(&sp)?, &sp.display().to_string())?;
-        let tp = d.join("timeseries.csv");
-        let metrics = metrics_from_timeseries(&scenario, &read(&tp)?, &tp.display().to_string())?;
-        let summary: Summary<Outcome> = rundir::read_summary(&d)?;
+        let (d, metrics, summary) = self.recorded(plan)?;
         // The pilot model's stand-in records the outcome its end rules decided (the sweep's);
         // its summaries written before the one run writer carried it as `outcome`.
         let outcome = summary
@@ -247,12 +242,7 @@ impl<'a> FlySession<'a> {
     /// verdict in its summary, its hazard class from the campaign's criteria (the sweep's class
     /// of the same run index). Then mark the run done.
     pub fn complete_unrated(&mut self, plan: &RunPlan) -> Result<RatedRun> {
-        let d = self.run_dir(plan.index);
-        let sp = d.join("scenario.toml");
-        let scenario = sim::Scenario::from_toml(&read(&sp)?, &sp.display().to_string())?;
-        let tp = d.join("timeseries.csv");
-        let metrics = metrics_from_timeseries(&scenario, &read(&tp)?, &tp.display().to_string())?;
-        let summary: Summary<Outcome> = rundir::read_summary(&d)?;
+        let (d, metrics, summary) = self.recorded(plan)?;
         let outcome = summary.decided_outcome.ok_or_else(|| {
             CampaignError::Mismatch(format!(
                 "{}: no decided_outcome: not a run the pilot model flew",
@@ -275,6 +265,17 @@ impl<'a> FlySession<'a> {
             answers: None,
         };
         self.store(rated)
+    }
+
+    /// A flown run's directory, its metrics replayed from its recording, and its summary.
+    fn recorded(&self, plan: &RunPlan) -> Result<(PathBuf, Metrics, Summary<Outcome>)> {
+        let d = self.run_dir(plan.index);
+        let sp = d.join("scenario.toml");
+        let scenario = sim::Scenario::from_toml(&read(&sp)?, &sp.display().to_string())?;
+        let tp = d.join("timeseries.csv");
+        let metrics = metrics_from_timeseries(&scenario, &read(&tp)?, &tp.display().to_string())?;
+        let summary: Summary<Outcome> = rundir::read_summary(&d)?;
+        Ok((d, metrics, summary))
     }
 
     fn store(&mut self, rated: RatedRun) -> Result<RatedRun> {

@@ -441,9 +441,8 @@ pub fn validated(origin: &str, text: &str, sc: &Scenario) -> Result<()> {
     sc.validate().map_err(|e| {
         let field = field_of(&e);
         let line = field.as_deref().and_then(|f| {
-            line_of(text, f)
-                .filter(|_| text_has(text, f))
-                .or_else(|| line_of(text, &format!("aircraft_data.{f}")))
+            // `line_of` finds nothing unless the text holds the field's first key.
+            line_of(text, f).or_else(|| line_of(text, &format!("aircraft_data.{f}")))
         });
         LoadError::Invalid {
             origin: origin.to_string(),
@@ -451,19 +450,6 @@ pub fn validated(origin: &str, text: &str, sc: &Scenario) -> Result<()> {
             source: Box::new(e),
         }
     })
-}
-
-/// True when the text holds the field's first key at its top level (so `line_of` did not just
-/// fall back to nothing).
-fn text_has(text: &str, field: &str) -> bool {
-    let first = field.split(['.', '[']).next().unwrap_or(field);
-    toml::de::DeTable::parse(text)
-        .map(|d| {
-            d.get_ref()
-                .iter()
-                .any(|(k, _)| k.get_ref().as_ref() == first)
-        })
-        .unwrap_or(false)
 }
 
 /// Everything a campaign command needs: the setup and the texts it came from.

@@ -82,16 +82,7 @@ fn placed(origin: &str, text: &str, e: audio::SoundError) -> anyhow::Error {
 /// construction.
 pub fn input_of(s: &Sample) -> SoundInput {
     static INDEX: std::sync::OnceLock<Vec<usize>> = std::sync::OnceLock::new();
-    let index = INDEX.get_or_init(|| {
-        let names: Vec<String> = sim::record::COLUMNS
-            .iter()
-            .map(|(n, _)| n.to_string())
-            .collect();
-        // The column list is compiled in; a test checks every sound column is in it.
-        SoundColumns::resolve(&names, "sim::record::COLUMNS")
-            .map(|c| c.index)
-            .unwrap_or_default()
-    });
+    let index = INDEX.get_or_init(|| crate::timeseries::record_indices(SoundInput::COLUMNS));
     SoundInput::from_values(index.iter().map(|&i| (sim::record::COLUMNS[i].1)(s)))
 }
 

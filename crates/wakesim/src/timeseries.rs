@@ -169,6 +169,17 @@ fn fields<'a>(line: &'a str, origin: &str, n: usize) -> Result<Vec<std::borrow::
     }
 }
 
+/// The positions of `wanted` in `sim::record::COLUMNS`: how a live `Sample` is read through the
+/// recorded columns' own accessors. The list is compiled in (a test checks each consumer's
+/// columns are in it), so a miss gives an empty index rather than an error.
+pub fn record_indices(wanted: &[&str]) -> Vec<usize> {
+    let names: Vec<String> = sim::record::COLUMNS
+        .iter()
+        .map(|(n, _)| n.to_string())
+        .collect();
+    resolve_columns(&names, wanted, "sim::record::COLUMNS", "a live sample").unwrap_or_default()
+}
+
 /// Some columns of a recording for the rows of a time window, and what the whole file said.
 pub struct Timeseries {
     pub names: Vec<String>,
